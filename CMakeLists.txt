@@ -1,0 +1,32 @@
+cmake_minimum_required(VERSION 3.25)
+project(PillarLab VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PILLAR_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PILLAR_BUILD_TESTS "Build the Qt Test suite" ON)
+option(PILLAR_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(PILLAR_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(PILLAR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+
+add_subdirectory(engine)
+add_subdirectory(app)
+if(PILLAR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,20 @@
+# The engine: no Qt, only Eigen and HDF5, so that it runs and is tested without a display.
+add_library(pillar_engine STATIC
+  src/params.cpp
+  src/param_info.cpp
+  src/packing_system.cpp
+  src/packing_generate.cpp
+  src/pair_list.cpp
+  src/contact_forces.cpp
+  src/substrate.cpp
+  src/world_step.cpp
+  src/world.cpp
+  src/watchdog.cpp
+  src/h5_file.cpp
+  src/trajectory_writer.cpp
+  src/trajectory_reader.cpp
+  src/packing_file.cpp
+)
+target_include_directories(pillar_engine PUBLIC include PRIVATE src)
+target_link_libraries(pillar_engine PUBLIC Eigen3::Eigen PRIVATE hdf5::hdf5)
+target_compile_definitions(pillar_engine PRIVATE PILLAR_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,47 @@
+// The jammed initial packing and the pillar cut from it (model.md §2).
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace pillar {
+
+enum class Species : std::uint8_t { Large = 0, Small = 1 };
+
+// A pillar ready to compress: grain centres and radii in SI, bars tangent to it.
+struct Packing {
+  int n = 0;
+  std::uint64_t seed = 0;
+  std::vector<double> x_m, y_m, radius_m;  // (N)
+  std::vector<Species> species;            // (N)
+  double width0_m = 0;     // W0 = Lambda, the periodic box width
+  double height0_m = 0;    // H0 = top bar - bottom bar at the start (our choice, see README)
+  double bar_bottom_y_m = 0;
+  double bar_top_y_m = 0;
+  // Statistics of the generator's end state, in the packing's own units (eps, D).
+  double area_fraction = 0;
+  double pressure_eps_per_D2 = 0;
+  double box_expansion_resolution = 0;  // relative box step at the end of the search
+  int minimisations = 0;
+};
+
+struct PackingOptions {
+  int n = 1000;
+  std::uint64_t seed = 1;
+  double small_over_large = 0.75;       // d/D
+  double initial_area_fraction = 0.90;  // model.md §2.1
+  double pressure_target = 1e-10;       // eps/D^2, model.md §2.5
+  double expansion_resolution = 1e-5;   // model.md §2.5
+  double energy_tolerance = 1e-12;      // relative change of energy per particle, §2.3
+};
+
+// Progress callback: fraction in [0,1] (an estimate) and a short status line.
+using ProgressFn = std::function<void(double fraction, const std::string& status)>;
+
+// Generates the jammed packing in units of D (large diameter 1) and returns the pillar in SI
+// (scaled by diameter_large_m). Deterministic in (options, diameter_large_m).
+Packing generate_packing(const PackingOptions& options, double diameter_large_m,
+                         const ProgressFn& progress = {});
+
+}  // namespace pillar

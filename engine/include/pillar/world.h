@@ -1,0 +1,92 @@
+// The discrete-element pillar (model.md §3): grains, Cundall-Strack contacts, two rigid bars,
+// substrate friction, velocity Verlet. SI throughout. Single-threaded and deterministic: the same
+// state and parameters give the same trajectory bit for bit.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pillar/observables.h"
+#include "pillar/packing.h"
+#include "pillar/params.h"
+#include "pillar/world_state.h"
+
+namespace pillar {
+
+struct Energies {
+  double kinetic_J = 0;       // translational + rotational
+  double normal_spring_J = 0; // grain-grain and grain-bar normal springs
+  double shear_spring_J = 0;  // Cundall-Strack springs
+  double total() const { return kinetic_J + normal_spring_J + shear_spring_J; }
+};
+
+// Wall time spent in each stage of the step (seconds), like Box2D's profile.
+struct StepProfile {
+  double neighbour_s = 0, integrate_s = 0, contacts_s = 0, substrate_s = 0;
+  long rebuilds = 0;
+};
+
+class World {
+ public:
+  // Validates the parameters (throws ParamError) and places the packing between the bars.
+  World(const Params& params, const Packing& packing);
+  explicit World(const WorldState& state);
+  ~World();
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
+
+  // One time step; throws BlowUpError if the watchdog finds the state broken.
+  void step();
+  // n steps; the watchdog checks every `watchdog_interval` steps.
+  void advance(std::int64_t n);
+
+  WorldState state() const;
+  Observables observe() const;
+  Energies energies() const;
+  // Runs the watchdog now: non-finite values, overlap beyond the limit, energy jump.
+  void check_health();
+
+  const Params& params() const;
+  int size() const;
+  std::int64_t step_count() const;
+  double time_s() const;
+  double strain() const;
+  double bar_top_y_m() const;
+  double bar_bottom_y_m() const;
+  double width0_m() const;
+  double height0_m() const;
+  int contact_count() const;  // grain-grain pairs in contact
+  const StepProfile& profile() const;
+
+  // Read access to the grain arrays (N), SI.
+  const std::vector<double>& x() const;
+  const std::vector<double>& y() const;
+  const std::vector<double>& vx() const;
+  const std::vector<double>& vy() const;
+  const std::vector<double>& omega() const;
+  const std::vector<double>& fx() const;
+  const std::vector<double>& fy() const;
+  const std::vector<double>& radius() const;
+
+  // For analytic tests and scene builders: set a grain's state or an external force (N, N m)
+  // that is added to the contact forces every step (before the substrate rule).
+  void set_velocity(int i, double vx, double vy, double omega);
+  void set_external_force(int i, double fx, double fy, double torque);
+  // Moves the bars out of reach (no bar contacts): for tests of free grains.
+  void remove_bars();
+
+  std::int64_t watchdog_interval = 1000;
+  double overlap_limit_over_radius = 0.5;  // watchdog: overlap / smaller radius
+
+  struct Impl;  // opaque; defined in src/world_impl.h for the stage files
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+// A small hand-built packing (no generator): grains at given places, bars tangent to them.
+Packing packing_from_grains(const std::vector<double>& x_m, const std::vector<double>& y_m,
+                            const std::vector<double>& radius_m, const std::vector<Species>& species);
+
+}  // namespace pillar

@@ -1,0 +1,164 @@
+// Grain-grain and grain-bar contact forces (model.md §3): linear normal spring, Cundall-Strack
+// tangential spring with Coulomb cap, torques with a consistent lever arm.
+#include <algorithm>
+#include <cmath>
+
+#include "world_impl.h"
+
+namespace pillar {
+
+namespace {
+
+// Adds the shear-spring step and returns the capped tangential force for one contact.
+// u: shear displacement (in/out); (vtx, vty): tangential slip velocity; (nx, ny): normal.
+inline void shear_update(double& ux, double& uy, double vtx, double vty, double nx, double ny,
+                         double dt, double kt, double cap, double& ftx, double& fty) {
+  ux += vtx * dt;
+  uy += vty * dt;
+  // Rotate u into the current tangent line: drop its normal part, restore its length.
+  const double un = ux * nx + uy * ny;
+  if (un != 0.0) {
+    const double len2_old = ux * ux + uy * uy;
+    ux -= un * nx;
+    uy -= un * ny;
+    const double len2_new = ux * ux + uy * uy;
+    if (len2_new > 0.0) {
+      const double k = std::sqrt(len2_old / len2_new);
+      ux *= k;
+      uy *= k;
+    }
+  }
+  ftx = -kt * ux;
+  fty = -kt * uy;
+  const double ft2 = ftx * ftx + fty * fty;
+  if (ft2 > cap * cap) {  // Coulomb slip: keep |F_t| = mu_g |F_n|
+    const double k = cap / std::sqrt(ft2);
+    ux *= k;
+    uy *= k;
+    ftx *= k;
+    fty *= k;
+  }
+}
+
+template <bool kRadiusLever, bool kDamping>
+void grain_grain(World::Impl& w) {
+  GrainState& g = w.g;
+  const Params& p = w.params;
+  const double kn = p.k_n_N_per_m, kt = p.k_t_N_per_m(), mu = p.mu_grain, dt = p.dt_s;
+  const double gamma = p.normal_damping_N_s_per_m;
+  double* __restrict fx = g.fx.data();
+  double* __restrict fy = g.fy.data();
+  double* __restrict tq = g.torque.data();
+  const double* __restrict x = g.x.data();
+  const double* __restrict y = g.y.data();
+  const double* __restrict vx = g.vx.data();
+  const double* __restrict vy = g.vy.data();
+  const double* __restrict om = g.omega.data();
+  const double* __restrict rad = g.radius.data();
+  double max_overlap = w.max_overlap;
+  for (Pair& c : w.pairs.pairs()) {
+    const int i = c.i, j = c.j;
+    const double dx = x[i] - x[j], dy = y[i] - y[j];
+    const double rsum = rad[i] + rad[j];
+    const double r2 = dx * dx + dy * dy;
+    if (r2 >= rsum * rsum) {  // no contact: the history dies with it
+      c.ut_x = 0.0;
+      c.ut_y = 0.0;
+      continue;
+    }
+    const double r = std::sqrt(r2), inv_r = 1.0 / r;
+    const double nx = dx * inv_r, ny = dy * inv_r;
+    const double delta = rsum - r;
+    max_overlap = std::max(max_overlap, delta);
+    // Lever arms from each centre to the contact point.
+    const double li = kRadiusLever ? rad[i] : 0.5 * r;
+    const double lj = kRadiusLever ? rad[j] : 0.5 * r;
+    // v_rel = v_i - v_j - (l_i w_i + l_j w_j) z x n, with z x n = (-ny, nx).
+    const double spin = li * om[i] + lj * om[j];
+    const double vrx = vx[i] - vx[j] + spin * ny;
+    const double vry = vy[i] - vy[j] - spin * nx;
+    const double vn = vrx * nx + vry * ny;
+    double fn = kn * delta;
+    if constexpr (kDamping) fn = std::max(0.0, fn - gamma * vn);
+    const double vtx = vrx - vn * nx, vty = vry - vn * ny;
+    double ftx, fty;
+    shear_update(c.ut_x, c.ut_y, vtx, vty, nx, ny, dt, kt, mu * fn, ftx, fty);
+    const double fxi = fn * nx + ftx, fyi = fn * ny + fty;
+    fx[i] += fxi;
+    fy[i] += fyi;
+    fx[j] -= fxi;
+    fy[j] -= fyi;
+    // Torque on i: (-l_i n) x F_t; on j: (l_j n) x (-F_t). Equal for the study's lever arm.
+    const double n_cross_ft = nx * fty - ny * ftx;
+    tq[i] -= li * n_cross_ft;
+    tq[j] -= lj * n_cross_ft;
+  }
+  w.max_overlap = max_overlap;
+}
+
+// A bar is a grain of infinite radius (doubled stiffness); side = +1 for the top bar (above the
+// grains, normal force pushes down), -1 for the bottom bar. Returns the total normal force.
+double grain_bar(World::Impl& w, const std::vector<int>& near, double bar_y, int side,
+                 std::vector<double>& history) {
+  GrainState& g = w.g;
+  const Params& p = w.params;
+  const double kn = 2 * p.k_n_N_per_m, kt = 2 * p.k_t_N_per_m(), mu = p.mu_grain, dt = p.dt_s;
+  const double gamma = p.normal_damping_N_s_per_m;
+  const double bar_vy = side > 0 ? -p.bar_velocity_m_per_s() : 0.0;
+  double total = 0;
+  for (int i : near) {
+    const double gap = side > 0 ? bar_y - g.y[i] : g.y[i] - bar_y;  // centre to bar plane
+    const double delta = g.radius[i] - gap;
+    if (delta <= 0.0) {
+      history[i] = 0.0;
+      continue;
+    }
+    w.max_overlap = std::max(w.max_overlap, delta);
+    // Contact point at R_i toward the bar: offset (0, side R); its velocity along x is
+    // v_x + omega * (-side R). The bars do not move along x.
+    const double vt = g.vx[i] - side * g.omega[i] * g.radius[i];
+    double fn = kn * delta;
+    if (gamma > 0) fn = std::max(0.0, fn + gamma * side * (g.vy[i] - bar_vy));  // + gamma d(delta)/dt
+    double& u = history[i];
+    u += vt * dt;
+    double ft = -kt * u;
+    if (std::abs(ft) > mu * fn) {
+      ft = std::copysign(mu * fn, ft);
+      u = -ft / kt;
+    }
+    g.fx[i] += ft;
+    g.fy[i] -= side * fn;
+    g.torque[i] += -side * g.radius[i] * ft;  // (0, side R) x (ft, 0)
+    total += fn;
+  }
+  return total;
+}
+
+}  // namespace
+
+void World::Impl::contact_forces() {
+  std::fill(g.fx.begin(), g.fx.end(), 0.0);
+  std::fill(g.fy.begin(), g.fy.end(), 0.0);
+  std::fill(g.torque.begin(), g.torque.end(), 0.0);
+  const bool radius_lever = params.lever_arm == LeverArm::Radius;
+  const bool damping = params.normal_damping_N_s_per_m > 0;
+  if (radius_lever)
+    damping ? grain_grain<true, true>(*this) : grain_grain<true, false>(*this);
+  else
+    damping ? grain_grain<false, true>(*this) : grain_grain<false, false>(*this);
+  if (bars_active) {
+    bar_force = grain_bar(*this, near_top, bar_top_y, +1, g.ut_top);
+    grain_bar(*this, near_bottom, bar_bottom_y, -1, g.ut_bottom);
+  } else {
+    bar_force = 0;
+  }
+  if (g.has_external) {
+    for (int i = 0; i < g.size(); ++i) {
+      g.fx[i] += g.ext_fx[i];
+      g.fy[i] += g.ext_fy[i];
+      g.torque[i] += g.ext_torque[i];
+    }
+  }
+}
+
+}  // namespace pillar

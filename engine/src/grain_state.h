@@ -1,0 +1,30 @@
+// Hot per-grain data as a structure of arrays. Every array has N entries; SI units.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "pillar/packing.h"
+
+namespace pillar {
+
+struct GrainState {
+  std::vector<double> x, y;          // centre (m)
+  std::vector<double> vx, vy;        // velocity (m/s)
+  std::vector<double> omega;         // angular velocity (rad/s)
+  std::vector<double> fx, fy;        // total force of the last step (N)
+  std::vector<double> torque;        // total torque of the last step (N m)
+  std::vector<double> ext_fx, ext_fy, ext_torque;  // constant external load (tests; usually 0)
+  std::vector<double> radius;        // (m)
+  std::vector<double> mass;          // (kg)
+  std::vector<double> inv_mass;      // (1/kg)
+  std::vector<double> inv_inertia;   // 1 / (m R^2 / 2) (1/(kg m^2))
+  std::vector<double> ut_top, ut_bottom;  // grain-bar shear history (m), 0 without contact
+  std::vector<Species> species;
+  std::vector<int> id;
+  bool has_external = false;
+
+  int size() const { return int(x.size()); }
+  void resize(int n);
+};
+
+}  // namespace pillar

@@ -1,0 +1,155 @@
+// The O'Hern protocol (model.md §2) with the coarse-to-fine expansion search (our choice,
+// allowed by §2.5): expansions guided by the pressure's linear vanishing at jamming, then
+// bisection of the box size until a jammed state (p > target) and an unjammed one (p <= target)
+// are at most `expansion_resolution` apart. The unjammed one is the packing: the first state with
+// p below the target, as the 1e-5 stepping would find it.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <optional>
+#include <sstream>
+
+#include "packing_system.h"
+#include "pillar/errors.h"
+#include "pillar/packing.h"
+#include "pillar/random.h"
+
+namespace pillar {
+
+namespace {
+
+struct Trial {
+  PackingSystem system;
+  double pressure;
+};
+
+// Minimises and returns the pressure at the minimum.
+double relax(PackingSystem& s, double tol, int& count) {
+  s.minimise(tol);
+  std::vector<double> fx, fy;
+  s.compute(fx, fy);
+  ++count;
+  return s.pressure();
+}
+
+// Wraps the periodic configuration into the box, sorts grains along rows of one D for memory
+// locality in the engine, scales to SI and places the bars tangent to the pillar (§2.6).
+Packing make_pillar(const PackingSystem& s, const std::vector<Species>& species,
+                    const PackingOptions& opt, double d_large_m) {
+  const int n = s.size();
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  auto row = [&](int i) { return long(std::floor(s.y()[i])); };
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const long ra = row(a), rb = row(b);
+    if (ra != rb) return ra < rb;
+    // Serpentine rows keep consecutive grains adjacent at row ends as well.
+    return (ra % 2 == 0) ? s.x()[a] < s.x()[b] : s.x()[a] > s.x()[b];
+  });
+  Packing p;
+  p.n = n;
+  p.seed = opt.seed;
+  for (int i : order) {
+    p.x_m.push_back(s.x()[i] * d_large_m);
+    p.y_m.push_back(s.y()[i] * d_large_m);
+    p.radius_m.push_back(s.radius()[i] * d_large_m);
+    p.species.push_back(species[i]);
+  }
+  p.width0_m = s.box_x() * d_large_m;
+  double lo = INFINITY, hi = -INFINITY;
+  for (int i = 0; i < n; ++i) {
+    lo = std::min(lo, p.y_m[i] - p.radius_m[i]);
+    hi = std::max(hi, p.y_m[i] + p.radius_m[i]);
+  }
+  p.bar_bottom_y_m = lo;
+  p.bar_top_y_m = hi;
+  p.height0_m = hi - lo;
+  p.area_fraction = s.area_fraction();
+  return p;
+}
+
+}  // namespace
+
+Packing generate_packing(const PackingOptions& opt, double d_large_m, const ProgressFn& progress) {
+  if (opt.n < 50 || opt.n > 200000)
+    throw ParamError("the packing generator takes N = 50 to 200000 grains; N = " + std::to_string(opt.n) + " was asked for");
+  if (!(opt.small_over_large > 0.2 && opt.small_over_large < 1.0))
+    throw ParamError("d/D must lie between 0.2 and 1");
+  auto report = [&](double f, const std::string& msg) {
+    if (progress) progress(f, msg);
+  };
+  Random rng(opt.seed);
+  const int n = opt.n;
+  std::vector<Species> species(n);
+  std::vector<double> radius(n);
+  double grain_area = 0;
+  for (int i = 0; i < n; ++i) {
+    species[i] = (i < (n + 1) / 2) ? Species::Large : Species::Small;
+    radius[i] = species[i] == Species::Large ? 0.5 : 0.5 * opt.small_over_large;
+    grain_area += M_PI * radius[i] * radius[i];
+  }
+  // Box Lambda x 2 Lambda at the initial area fraction (§2.1).
+  const double lambda = std::sqrt(grain_area / (2.0 * opt.initial_area_fraction));
+  std::vector<double> x(n), y(n);
+  for (int i = 0; i < n; ++i) {
+    x[i] = rng.uniform() * lambda;
+    y[i] = rng.uniform() * 2 * lambda;
+  }
+  int minimisations = 0;
+  report(0.0, "minimising the random start");
+  PackingSystem jammed(x, y, radius, lambda, 2 * lambda);
+  double p_jammed = relax(jammed, opt.energy_tolerance, minimisations);
+  if (p_jammed <= opt.pressure_target)
+    throw ParamError("the random start did not jam: raise the initial area fraction");
+
+  const double phi_start = jammed.area_fraction();
+  double phi_prev = -1, p_prev = -1;  // previous jammed sample, for the linear estimate
+  double unjammed_scale = 0;          // box scale factor (relative to `jammed`) known to unjam
+  std::optional<PackingSystem> unjammed;
+  double step = 0.01;                 // relative box expansion of the next trial
+  while (true) {
+    const double phi = jammed.area_fraction();
+    // Linear extrapolation p ~ (phi - phi_J) from the last two jammed samples.
+    if (!unjammed && p_prev > 0 && p_prev > p_jammed && phi_prev > phi) {
+      const double phi_j = phi - p_jammed * (phi_prev - phi) / (p_prev - p_jammed);
+      if (phi_j > 0 && phi_j < phi) step = std::clamp(std::sqrt(phi / phi_j) - 1, 1e-5, 0.02);
+    }
+    if (unjammed) {
+      if (unjammed_scale - 1 <= opt.expansion_resolution * (1 + 1e-9)) break;
+      step = std::sqrt(unjammed_scale) - 1;  // bisect in log of the box size
+    }
+    step = std::max(step, opt.expansion_resolution);
+    PackingSystem trial = jammed;
+    trial.scale_box(1 + step);
+    const double p = relax(trial, opt.energy_tolerance, minimisations);
+    {
+      std::ostringstream s;
+      s << "phi = " << trial.area_fraction() << ", p = " << p << " eps/D^2";
+      const double done = std::clamp(std::log(phi_start / trial.area_fraction()) /
+                                         std::log(phi_start / 0.84), 0.0, 0.95);
+      report(done, s.str());
+    }
+    if (p > opt.pressure_target) {
+      phi_prev = jammed.area_fraction();
+      p_prev = p_jammed;
+      jammed = std::move(trial);
+      p_jammed = p;
+      if (unjammed) unjammed_scale /= (1 + step);
+    } else {
+      unjammed = std::move(trial);
+      unjammed_scale = 1 + step;
+    }
+    if (minimisations > 2000)
+      throw ParamError("packing search did not converge after 2000 minimisations");
+  }
+  std::vector<double> fx, fy;
+  unjammed->compute(fx, fy);
+  Packing out = make_pillar(*unjammed, species, opt, d_large_m);
+  out.pressure_eps_per_D2 = unjammed->pressure();
+  out.box_expansion_resolution = unjammed_scale - 1;
+  out.minimisations = minimisations;
+  report(1.0, "packing done");
+  return out;
+}
+
+}  // namespace pillar

@@ -1,0 +1,55 @@
+// The periodic soft-disc system of the packing stage (model.md §2), in units of D and eps.
+// Pair potential U(r) = eps[(s/r)^12 - 2 (s/r)^6] + eps for r < s (shifted by +eps so that it
+// vanishes beyond contact; forces are unchanged), s = r_i + r_j.
+#pragma once
+#include <vector>
+
+#include "cell_grid.h"
+
+namespace pillar {
+
+class PackingSystem {
+ public:
+  PackingSystem(std::vector<double> x, std::vector<double> y, std::vector<double> radius,
+                double box_x, double box_y);
+
+  int size() const { return int(x_.size()); }
+  double box_x() const { return box_x_; }
+  double box_y() const { return box_y_; }
+  const std::vector<double>& x() const { return x_; }
+  const std::vector<double>& y() const { return y_; }
+  const std::vector<double>& radius() const { return r_; }
+
+  // Scales the box and all positions affinely by `factor`.
+  void scale_box(double factor);
+  // Energy (eps), forces (eps/D) into fx, fy; returns total energy. Also sets virial_.
+  double compute(std::vector<double>& fx, std::vector<double>& fy);
+  // Virial pressure (eps/D^2) of the last compute(): p = -(1/2A) sum r dU/dr.
+  double pressure() const { return virial_ / (2.0 * box_x_ * box_y_); }
+  // Largest overlap (in D) of the current configuration.
+  double max_overlap() const;
+  double area_fraction() const;
+
+  // FIRE minimisation (Bitzek et al. 2006) until the relative change of energy per particle
+  // between iterations is below energy_tolerance, or the energy vanishes (no overlaps).
+  // Returns the number of iterations.
+  long minimise(double energy_tolerance, long max_iterations = 2000000);
+
+  void move(int i, double dx, double dy);
+
+ private:
+  void wrap(int i);
+  void build_neighbours();
+  bool needs_rebuild() const;
+
+  std::vector<double> x_, y_, r_;
+  double box_x_, box_y_;
+  double skin_ = 0.3;
+  bool all_pairs_ = false;  // small boxes: fewer than 3 cells a side
+  std::vector<int> pair_i_, pair_j_;
+  std::vector<double> x_ref_, y_ref_;
+  CellGrid grid_;
+  double virial_ = 0;
+};
+
+}  // namespace pillar

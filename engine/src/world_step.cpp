@@ -1,0 +1,100 @@
+// The step as a list of named stages (model.md §3), each timed into World::profile():
+//   1. first half kick v += F dt / 2m and drift x += v dt (F from the previous step);
+//   2. move the top bar to its place at the new step; rebuild neighbours if anything moved more
+//      than half the skin since the last rebuild;
+//   3. contact forces at the new positions, with the half-step velocities and omega(t);
+//   4. substrate friction and sticking on the summed forces, second half kick, and the
+//      first-order rotation omega += T dt / I (the study's scheme);
+//   5. the work of the top bar.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "world_impl.h"
+
+namespace pillar {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+}  // namespace
+
+double World::Impl::kick_and_drift() {
+  const double dt = params.dt_s, half_dt = 0.5 * dt;
+  const int n = g.size();
+  double* __restrict x = g.x.data();
+  double* __restrict y = g.y.data();
+  double* __restrict vx = g.vx.data();
+  double* __restrict vy = g.vy.data();
+  const double* __restrict fx = g.fx.data();
+  const double* __restrict fy = g.fy.data();
+  const double* __restrict inv_m = g.inv_mass.data();
+  const double* __restrict xr = x_ref.data();
+  const double* __restrict yr = y_ref.data();
+  double max_disp2 = 0;
+  for (int i = 0; i < n; ++i) {
+    vx[i] += half_dt * fx[i] * inv_m[i];
+    vy[i] += half_dt * fy[i] * inv_m[i];
+    x[i] += dt * vx[i];
+    y[i] += dt * vy[i];
+    const double dx = x[i] - xr[i], dy = y[i] - yr[i];
+    max_disp2 = std::max(max_disp2, dx * dx + dy * dy);
+  }
+  return max_disp2;
+}
+
+bool World::Impl::needs_rebuild(double max_disp2) const {
+  const double half_skin = 0.5 * skin_m();
+  return max_disp2 > half_skin * half_skin || std::abs(bar_top_y - bar_top_at_rebuild) > half_skin;
+}
+
+void World::Impl::rebuild() {
+  const double skin = skin_m();
+  pairs.rebuild(g.x, g.y, g.radius, skin);
+  x_ref = g.x;
+  y_ref = g.y;
+  bar_top_at_rebuild = bar_top_y;
+  near_top.clear();
+  near_bottom.clear();
+  for (int i = 0; i < g.size(); ++i) {
+    // Grains that may touch a bar before the next rebuild; outside it their history is zero.
+    if (g.y[i] + g.radius[i] > bar_top_y - skin) near_top.push_back(i);
+    else g.ut_top[i] = 0.0;
+    if (g.y[i] - g.radius[i] < bar_bottom_y + skin) near_bottom.push_back(i);
+    else g.ut_bottom[i] = 0.0;
+  }
+  ++profile.rebuilds;
+}
+
+void World::step() {
+  Impl& w = *impl_;
+  auto t0 = Clock::now();
+  const double max_disp2 = w.kick_and_drift();
+  ++w.step;
+  w.update_bar_position();
+  auto t1 = Clock::now();
+  w.profile.integrate_s += std::chrono::duration<double>(t1 - t0).count();
+  if (w.needs_rebuild(max_disp2)) {
+    w.rebuild();
+    auto t2 = Clock::now();
+    w.profile.neighbour_s += std::chrono::duration<double>(t2 - t1).count();
+    t1 = t2;
+  }
+  w.contact_forces();
+  auto t3 = Clock::now();
+  w.profile.contacts_s += std::chrono::duration<double>(t3 - t1).count();
+  w.substrate_and_kick();
+  w.bar_work += w.bar_force * w.params.bar_velocity_m_per_s() * w.params.dt_s;
+  w.profile.substrate_s += seconds_since(t3);
+}
+
+void World::advance(std::int64_t n) {
+  for (std::int64_t k = 0; k < n; ++k) {
+    step();
+    if (watchdog_interval > 0 && impl_->step % watchdog_interval == 0) check_health();
+  }
+}
+
+}  // namespace pillar

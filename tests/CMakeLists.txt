@@ -1,0 +1,34 @@
+# Qt Test suites run by CTest. Labels: "fast" (seconds; also run under the sanitizers in CI)
+# and "slow" (minutes; CI runs them in Release).
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Test)
+set(CMAKE_AUTOMOC ON)
+
+add_library(pillar_test_common INTERFACE)
+target_include_directories(pillar_test_common INTERFACE common)
+target_link_libraries(pillar_test_common INTERFACE pillar_engine Qt6::Core Qt6::Test)
+
+# pillar_add_test(<name> <label> [sources...]): tests/engine/<name>.cpp -> executable <name>.
+function(pillar_add_test name label)
+  add_executable(${name} engine/${name}.cpp ${ARGN})
+  target_link_libraries(${name} PRIVATE pillar_test_common)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT 1200
+    ENVIRONMENT "PILLARLAB_CLI=$<TARGET_FILE:pillarlab-cli>;QT_QPA_PLATFORM=offscreen")
+endfunction()
+
+pillar_add_test(tst_params fast)
+pillar_add_test(tst_contact_analytic fast)
+pillar_add_test(tst_substrate_analytic fast)
+pillar_add_test(tst_energy_analytic fast)
+pillar_add_test(tst_packing fast)
+pillar_add_test(tst_determinism fast)
+pillar_add_test(tst_trajectory fast)
+pillar_add_test(tst_watchdog fast)
+pillar_add_test(tst_cli fast)
+pillar_add_test(tst_packing_large slow)
+pillar_add_test(tst_crash_safety slow)
+target_link_libraries(tst_trajectory PRIVATE hdf5::hdf5)  # writes foreign and damaged files
+add_dependencies(tst_cli pillarlab-cli)
+add_dependencies(tst_crash_safety pillarlab-cli)
+
+add_subdirectory(bench)

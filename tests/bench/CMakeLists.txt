@@ -1,0 +1,4 @@
+# Benchmark programs: built with the project, never run by CTest (they print CSV).
+add_executable(bench_engine bench_engine.cpp)
+target_link_libraries(bench_engine PRIVATE pillar_engine)
+target_include_directories(bench_engine PRIVATE ../common)

@@ -1,0 +1,127 @@
+// pillarlab-cli end to end: run, resume equivalence, Ctrl-C, bad input, --help.
+#include <QtTest>
+
+#include <csignal>
+#include <fstream>
+
+#include "cli_runner.h"
+#include "pillar/trajectory.h"
+
+namespace {
+void expect_same_last_frame(const std::string& a, const std::string& b) {
+  pillar::TrajectoryReader ra(a), rb(b);
+  const pillar::WorldState sa = ra.state(ra.frame_count() - 1), sb = rb.state(rb.frame_count() - 1);
+  QCOMPARE(sa.step, sb.step);
+  QVERIFY(sa.x_m == sb.x_m);
+  QVERIFY(sa.vx_m_per_s == sb.vx_m_per_s);
+  QVERIFY(sa.omega_rad_per_s == sb.omega_rad_per_s);
+  QCOMPARE(sa.contacts.size(), sb.contacts.size());
+}
+}  // namespace
+
+class TstCli : public QObject {
+  Q_OBJECT
+  QTemporaryDir dir_;
+  QString path(const char* name) const { return dir_.path() + "/" + name; }
+  const QStringList small_run{"run", "--n", "200", "--seed", "1", "--every", "0.001", "--speedup", "100", "--quiet"};
+
+ private slots:
+  void initTestCase() {
+    QVERIFY2(!cli_path().isEmpty(), "PILLARLAB_CLI is not set (run through ctest)");
+    CliResult r = run_cli({"pack", "--n", "200", "--seed", "1", "--out", path("pack.h5"), "--quiet"});
+    QVERIFY2(r.exit_code == 0, qPrintable(r.err));
+  }
+
+  void runWritesTrajectoryAndTable() {
+    CliResult r = run_cli(QStringList(small_run) << "--strain" << "0.004" << "--packing" << path("pack.h5")
+                                                 << "--out" << path("a.h5"));
+    QVERIFY2(r.exit_code == 0, qPrintable(r.err));
+    pillar::TrajectoryReader in(path("a.h5").toStdString());
+    QCOMPARE(in.frame_count(), std::int64_t(5));  // strain 0, 0.001, ..., 0.004
+    std::ifstream csv(path("a.csv").toStdString());
+    std::string header, line;
+    std::getline(csv, header);
+    QVERIFY(header.find("stress_mgmu_per_D") != std::string::npos);
+    int rows = 0;
+    while (std::getline(csv, line)) ++rows;
+    QCOMPARE(size_t(rows), in.samples().size());
+    QVERIFY(rows >= 40);
+    QVERIFY(in.samples().back().bar_force_N > 0);
+  }
+
+  void resumeEqualsUninterrupted() {
+    CliResult r = run_cli(QStringList(small_run) << "--strain" << "0.0025" << "--packing" << path("pack.h5")
+                                                 << "--out" << path("b.h5"));
+    QVERIFY2(r.exit_code == 0, qPrintable(r.err));
+    r = run_cli({"resume", path("b.h5"), "--strain", "0.004", "--quiet"});
+    QVERIFY2(r.exit_code == 0, qPrintable(r.err));
+    expect_same_last_frame(path("a.h5").toStdString(), path("b.h5").toStdString());
+    // The resumed table holds the same rows as the uninterrupted one where both have them.
+    auto samples_a = pillar::TrajectoryReader(path("a.h5").toStdString()).samples();
+    auto samples_b = pillar::TrajectoryReader(path("b.h5").toStdString()).samples();
+    for (const auto& sb : samples_b)
+      for (const auto& sa : samples_a)
+        if (sa.step == sb.step) QCOMPARE(sa.stress_N_per_m, sb.stress_N_per_m);
+  }
+
+  void interruptLeavesResumableFile() {
+    const QStringList args = {"run", "--n", "200", "--seed", "1", "--packing", path("pack.h5"), "--every",
+                              "0.0005", "--speedup", "1", "--strain", "0.008", "--quiet"};
+    CliResult ref = run_cli(QStringList(args) << "--out" << path("ref.h5"));
+    QVERIFY2(ref.exit_code == 0, qPrintable(ref.err));
+    QProcess p;
+    p.start(cli_path(), QStringList(args) << "--out" << path("int.h5"));
+    QVERIFY(p.waitForStarted());
+    QTest::qWait(1500);
+    QVERIFY2(p.state() == QProcess::Running, "the run finished before it could be interrupted");
+    ::kill(pid_t(p.processId()), SIGINT);
+    QVERIFY(p.waitForFinished(60000));
+    QCOMPARE(p.exitCode(), 130);
+    QVERIFY(QString(p.readAllStandardError()).contains("resume"));
+    QVERIFY(pillar::TrajectoryReader(path("int.h5").toStdString()).frame_count() >= 1);
+    CliResult r = run_cli({"resume", path("int.h5"), "--strain", "0.008", "--quiet"});
+    QVERIFY2(r.exit_code == 0, qPrintable(r.err));
+    expect_same_last_frame(path("ref.h5").toStdString(), path("int.h5").toStdString());
+  }
+
+  void badInputIsExplained_data() {
+    QTest::addColumn<QStringList>("args");
+    QTest::addColumn<int>("code");
+    QTest::addColumn<QString>("says");
+    QTest::newRow("k_n too small") << QStringList{"run", "--kn", "1"} << 1 << "allowed";
+    QTest::newRow("dt unstable") << QStringList{"run", "--dt", "0.0009"} << 1 << "stability limit";
+    QTest::newRow("unknown option") << QStringList{"run", "--frobnicate", "1"} << 2 << "unknown option";
+    QTest::newRow("not a number") << QStringList{"run", "--mu-g", "lots"} << 2 << "expects a number";
+    QTest::newRow("missing value") << QStringList{"run", "--n"} << 2 << "needs a value";
+    QTest::newRow("resume missing") << QStringList{"resume", "/nonexistent/x.h5", "--strain", "0.1"} << 1 << "does not exist";
+    QTest::newRow("unknown command") << QStringList{"fly"} << 2 << "unknown command";
+    QTest::newRow("bad lever arm") << QStringList{"run", "--lever-arm", "long"} << 2 << "lever-arm";
+  }
+  void badInputIsExplained() {
+    QFETCH(QStringList, args);
+    QFETCH(int, code);
+    QFETCH(QString, says);
+    CliResult r = run_cli(args, 60000);
+    QCOMPARE(r.exit_code, code);
+    QVERIFY2(r.err.contains(says), qPrintable(r.err));
+  }
+
+  void foreignPackingIsRefused() {
+    std::ofstream(path("junk.h5").toStdString()) << "junk";
+    CliResult r = run_cli({"run", "--packing", path("junk.h5"), "--out", path("x.h5")});
+    QCOMPARE(r.exit_code, 1);
+    QVERIFY2(r.err.contains("not an HDF5 file"), qPrintable(r.err));
+  }
+
+  void helpForEveryCommand() {
+    for (const char* c : {"run", "resume", "pack"}) {
+      CliResult r = run_cli({c, "--help"});
+      QCOMPARE(r.exit_code, 0);
+      QVERIFY(r.out.contains("usage: pillarlab-cli"));
+    }
+    QVERIFY(run_cli({"run", "--help"}).out.contains("--kn"));
+  }
+};
+
+QTEST_GUILESS_MAIN(TstCli)
+#include "tst_cli.moc"

@@ -1,0 +1,68 @@
+// The same seed and parameters give the same trajectory bit for bit; a restart from a saved
+// state continues exactly as the uninterrupted run.
+#include <QtTest>
+
+#include "pillar/world.h"
+#include "test_scenes.h"
+
+namespace {
+bool same_state(const pillar::WorldState& a, const pillar::WorldState& b) {
+  return a.step == b.step && a.x_m == b.x_m && a.y_m == b.y_m && a.vx_m_per_s == b.vx_m_per_s &&
+         a.vy_m_per_s == b.vy_m_per_s && a.omega_rad_per_s == b.omega_rad_per_s && a.fx_N == b.fx_N &&
+         a.bar_work_J == b.bar_work_J && a.ut_top_m == b.ut_top_m;
+}
+}  // namespace
+
+class TstDeterminism : public QObject {
+  Q_OBJECT
+ private slots:
+  void sameSeedSameTrajectory() {
+    const pillar::Params p = scenes::fast_compression(300);
+    pillar::World a(p, scenes::pillar_packing(300, 5));
+    pillar::World b(p, scenes::pillar_packing(300, 5));
+    a.advance(20000);
+    b.advance(20000);
+    QVERIFY(a.strain() > 0.002);
+    QVERIFY(same_state(a.state(), b.state()));
+  }
+
+  void differentSeedDifferentTrajectory() {
+    const pillar::Params p = scenes::fast_compression(300);
+    pillar::World a(p, scenes::pillar_packing(300, 5));
+    pillar::World b(p, scenes::pillar_packing(300, 6));
+    a.advance(1000);
+    b.advance(1000);
+    QVERIFY(a.state().x_m != b.state().x_m);
+  }
+
+  // Restart from a state (as resume does) = never stopped, also for the shear history.
+  void restartFromStateIsExact() {
+    const pillar::Params p = scenes::fast_compression(300);
+    pillar::World whole(p, scenes::pillar_packing(300, 5));
+    pillar::World first(p, scenes::pillar_packing(300, 5));
+    first.advance(12345);
+    const pillar::WorldState saved = first.state();
+    QVERIFY(!saved.contacts.empty());
+    pillar::World second(saved);
+    second.advance(7655);
+    whole.advance(20000);
+    QVERIFY(same_state(whole.state(), second.state()));
+    QCOMPARE(whole.contact_count(), second.contact_count());
+  }
+
+  // Neighbour rebuild timing must not change results: a different skin gives the same run.
+  void skinDoesNotChangeResults() {
+    pillar::Params p = scenes::fast_compression(300);
+    pillar::World a(p, scenes::pillar_packing(300, 5));
+    p.skin_over_D = 0.37;
+    pillar::World b(p, scenes::pillar_packing(300, 5));
+    a.advance(15000);
+    b.advance(15000);
+    QVERIFY(a.profile().rebuilds != b.profile().rebuilds);
+    QVERIFY(a.state().x_m == b.state().x_m);
+    QVERIFY(a.state().vx_m_per_s == b.state().vx_m_per_s);
+  }
+};
+
+QTEST_APPLESS_MAIN(TstDeterminism)
+#include "tst_determinism.moc"

@@ -1,0 +1,153 @@
+// HDF5 trajectories: round trip of the full state, appending after an unfinished frame, and a
+// clear FileError (never a crash) for missing, empty, foreign, text and truncated files.
+#include <QtTest>
+
+#include <hdf5.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "pillar/errors.h"
+#include "pillar/trajectory.h"
+#include "pillar/world.h"
+#include "test_scenes.h"
+
+namespace {
+QString expect_file_error(const std::string& path) {
+  try {
+    pillar::TrajectoryReader r(path);
+  } catch (const pillar::FileError& e) {
+    return QString::fromStdString(e.what());
+  }
+  return {};
+}
+}  // namespace
+
+class TstTrajectory : public QObject {
+  Q_OBJECT
+  QTemporaryDir dir_;
+  std::string path(const char* name) const { return (dir_.path() + "/" + name).toStdString(); }
+
+ private slots:
+  void roundTripIsExact() {
+    const pillar::Params p = scenes::fast_compression(200);
+    pillar::World w(p, scenes::pillar_packing(200, 1));
+    const std::string file = path("round.h5");
+    std::vector<pillar::WorldState> written;
+    {
+      pillar::TrajectoryWriter out(file, w);
+      for (int f = 0; f < 4; ++f) {
+        out.write_sample(w.observe());
+        out.write_frame(w);
+        written.push_back(w.state());
+        w.advance(3000);
+      }
+    }
+    pillar::TrajectoryReader in(file);
+    QCOMPARE(in.frame_count(), std::int64_t(4));
+    QCOMPARE(in.grain_count(), 200);
+    QCOMPARE(in.params().bar_speedup, p.bar_speedup);
+    QCOMPARE(in.params().seed, p.seed);
+    QCOMPARE(in.samples().size(), size_t(4));
+    for (int f = 0; f < 4; ++f) {
+      const pillar::WorldState s = in.state(f);
+      const pillar::WorldState& e = written[f];
+      QCOMPARE(s.step, e.step);
+      QVERIFY(s.x_m == e.x_m && s.y_m == e.y_m && s.vx_m_per_s == e.vx_m_per_s);
+      QVERIFY(s.omega_rad_per_s == e.omega_rad_per_s && s.fx_N == e.fx_N && s.torque_N_m == e.torque_N_m);
+      QVERIFY(s.species == e.species && s.id == e.id && s.ut_top_m == e.ut_top_m);
+      QCOMPARE(s.contacts.size(), e.contacts.size());
+      for (size_t k = 0; k < s.contacts.size(); ++k) {
+        QCOMPARE(s.contacts[k].i, e.contacts[k].i);
+        QCOMPARE(s.contacts[k].ut_x, e.contacts[k].ut_x);
+      }
+      QCOMPARE(s.bar_work_J, e.bar_work_J);
+    }
+    QVERIFY(in.state(3).contacts.size() > 10);
+  }
+
+  // An interrupted frame (data without its completion marker) is invisible to readers and
+  // dropped when a writer appends again.
+  void unfinishedFrameIsDropped() {
+    const pillar::Params p = scenes::fast_compression(200);
+    pillar::World w(p, scenes::pillar_packing(200, 1));
+    const std::string file = path("append.h5");
+    {
+      pillar::TrajectoryWriter out(file, w);
+      out.write_frame(w);
+      w.advance(500);
+      out.write_frame(w);
+    }
+    {  // simulate a crash between a frame's data and its marker: shrink the marker
+      hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+      hid_t d = H5Dopen2(f, "/pillarlab/frame_complete", H5P_DEFAULT);
+      hsize_t one = 1;
+      H5Dset_extent(d, &one);
+      H5Dclose(d);
+      H5Fclose(f);
+    }
+    QCOMPARE(pillar::TrajectoryReader(file).frame_count(), std::int64_t(1));
+    {
+      pillar::TrajectoryWriter out = pillar::TrajectoryWriter::append(file);
+      QCOMPARE(out.frame_count(), std::int64_t(1));
+      out.write_frame(w);
+    }
+    pillar::TrajectoryReader in(file);
+    QCOMPARE(in.frame_count(), std::int64_t(2));
+    QVERIFY(in.state(1).x_m == w.state().x_m);
+  }
+
+  void missingFile() {
+    const QString msg = expect_file_error(path("nope.h5"));
+    QVERIFY2(msg.contains("does not exist"), qPrintable(msg));
+  }
+
+  void textFile() {
+    std::ofstream(path("text.h5")) << "this is not HDF5\n";
+    const QString msg = expect_file_error(path("text.h5"));
+    QVERIFY2(msg.contains("not an HDF5 file"), qPrintable(msg));
+    std::ofstream(path("empty.h5")).close();
+    QVERIFY(expect_file_error(path("empty.h5")).contains("not an HDF5 file"));
+  }
+
+  void foreignHdf5() {
+    hid_t f = H5Fcreate(path("foreign.h5").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t g = H5Gcreate2(f, "/data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    H5Gclose(g);
+    H5Fclose(f);
+    const QString msg = expect_file_error(path("foreign.h5"));
+    QVERIFY2(msg.contains("not a PillarLab trajectory"), qPrintable(msg));
+    QVERIFY_THROWS_EXCEPTION(pillar::FileError, pillar::read_packing(path("foreign.h5")));
+  }
+
+  void truncatedFile() {
+    const pillar::Params p = scenes::fast_compression(200);
+    pillar::World w(p, scenes::pillar_packing(200, 1));
+    const std::string file = path("whole.h5");
+    {
+      pillar::TrajectoryWriter out(file, w);
+      for (int k = 0; k < 3; ++k) {
+        out.write_frame(w);
+        w.advance(200);
+      }
+    }
+    const auto size = std::filesystem::file_size(file);
+    for (double keep : {0.9, 0.5, 0.1, 0.01}) {
+      const std::string cut = path("cut.h5");
+      std::filesystem::copy_file(file, cut, std::filesystem::copy_options::overwrite_existing);
+      std::filesystem::resize_file(cut, std::uintmax_t(size * keep));
+      QString msg;
+      try {
+        pillar::TrajectoryReader r(cut);
+        for (std::int64_t k = 0; k < r.frame_count(); ++k) r.state(k);
+        QFAIL("a truncated file was read without error");
+      } catch (const pillar::FileError& e) {
+        msg = e.what();
+      }
+      QVERIFY2(!msg.isEmpty(), "no message");
+    }
+  }
+};
+
+QTEST_APPLESS_MAIN(TstTrajectory)
+#include "tst_trajectory.moc"

@@ -35,14 +35,19 @@ void PackingSystem::scale_box(double factor) {
 }
 
 bool PackingSystem::needs_rebuild() const {
+  // Positions are not wrapped between rebuilds, so plain differences are displacements.
   const double limit2 = 0.25 * skin_ * skin_;
-  for (int i = 0; i < size(); ++i) {
-    double dx = x_[i] - x_ref_[i], dy = y_[i] - y_ref_[i];
-    dx -= box_x_ * std::round(dx / box_x_);
-    dy -= box_y_ * std::round(dy / box_y_);
-    if (dx * dx + dy * dy > limit2) return true;
+  const int n = size();
+  const double* x = x_.data();
+  const double* y = y_.data();
+  const double* xr = x_ref_.data();
+  const double* yr = y_ref_.data();
+  double worst = 0;
+  for (int i = 0; i < n; ++i) {
+    const double dx = x[i] - xr[i], dy = y[i] - yr[i];
+    worst = std::max(worst, dx * dx + dy * dy);
   }
-  return false;
+  return worst > limit2;
 }
 
 void PackingSystem::build_neighbours() {

@@ -44,7 +44,7 @@ class PackingSystem {
 
   std::vector<double> x_, y_, r_;
   double box_x_, box_y_;
-  double skin_ = 0.3;
+  double skin_ = 0.1;  // D; near jamming grains barely move, so rebuilds are rare
   bool all_pairs_ = false;  // small boxes: fewer than 3 cells a side
   std::vector<int> pair_i_, pair_j_;
   std::vector<double> x_ref_, y_ref_;

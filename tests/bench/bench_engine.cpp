@@ -1,1 +1,57 @@
-int main(){}
+// bench_engine: cost of the plain engine step (one thread, no sleeping) in plastic flow.
+// For each N it loads or generates the pillar, compresses it past yield (strain 0.02) with a
+// bar speed-up of 1000, then times steps at the study's dt and v_c. Prints CSV:
+//   n,ns_per_grain_step,contacts_per_grain,peak_mb
+// peak_mb is the process's peak resident memory after that N (packing generation included).
+// Usage: bench_engine [--n 1000,4000,16000] [--steps 3000] [--packings DIR]
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+#include <vector>
+
+#include "bench_common.h"
+#include "pillar/run_plan.h"
+#include "pillar/world.h"
+
+int main(int argc, char** argv) {
+  std::vector<int> sizes{1000, 4000, 16000};
+  long timed_steps = 3000;
+  std::string dir = "bench-packings";
+  for (int k = 1; k + 1 < argc; k += 2) {
+    if (!std::strcmp(argv[k], "--n")) {
+      sizes.clear();
+      std::stringstream s(argv[k + 1]);
+      for (std::string item; std::getline(s, item, ',');) sizes.push_back(std::atoi(item.c_str()));
+    } else if (!std::strcmp(argv[k], "--steps")) {
+      timed_steps = std::atol(argv[k + 1]);
+    } else if (!std::strcmp(argv[k], "--packings")) {
+      dir = argv[k + 1];
+    }
+  }
+  std::printf("n,ns_per_grain_step,contacts_per_grain,peak_mb\n");
+  for (int n : sizes) {
+    const pillar::Packing packing = bench::cached_packing(n, 1, dir);
+    pillar::Params p;
+    p.n_grains = n;
+    p.bar_speedup = 1000;
+    pillar::World world(p, packing);
+    const auto t_pre = std::chrono::steady_clock::now();
+    world.advance(pillar::RunPlan::steps_for_strain(p, world.height0_m(), 0.02));
+    std::fprintf(stderr, "N = %d: compressed to strain %.4f in %.1f s\n", n, world.strain(),
+                 bench::seconds_since(t_pre));
+    // Plastic flow at the study's bar speed: rebuild the world with S = 1 from this state.
+    pillar::WorldState s = world.state();
+    s.params.bar_speedup = 1;
+    // Keep the bar where it is: the bar position is computed from the step count and speed.
+    s.bar_top_y0_m = world.bar_top_y_m() + s.params.bar_velocity_m_per_s() * s.params.dt_s * double(s.step);
+    pillar::World flow(s);
+    flow.advance(200);  // warm-up
+    const auto t0 = std::chrono::steady_clock::now();
+    flow.advance(timed_steps);
+    const double seconds = bench::seconds_since(t0);
+    std::printf("%d,%.2f,%.3f,%.1f\n", n, 1e9 * seconds / (double(timed_steps) * n),
+                double(flow.contact_count()) / n, bench::peak_rss_mb());
+    std::fflush(stdout);
+  }
+  return 0;
+}

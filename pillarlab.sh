@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# One entry point for setting up PillarLab on Debian 12:
+#   ./pillarlab.sh run    install missing packages (as root), build (Release), run the main job
+#   ./pillarlab.sh test   install, build, run the whole test suite (Release: fast + slow), then
+#                         build with AddressSanitizer + UBSan and run the fast tests again
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")"
+
+PACKAGES=(build-essential cmake ninja-build pkg-config libeigen3-dev libhdf5-dev qt6-base-dev)
+JOBS=$(nproc 2>/dev/null || echo 2)
+
+install_packages() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "missing Debian packages: ${missing[*]}" >&2
+    echo "install them with: sudo apt-get install ${missing[*]}   (or run this script as root)" >&2
+    exit 1
+  fi
+  echo "installing: ${missing[*]}"
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+# build DIR [cmake options...]
+build() {
+  local dir=$1
+  shift
+  cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+  cmake --build "$dir" -j "$JOBS"
+}
+
+case "${1:-}" in
+  run)
+    install_packages
+    build build
+    mkdir -p runs
+    # The headless main job: the study's N = 1000 pillar to strain 0.05, bar speed-up 100.
+    exec ./build/app/pillarlab-cli run --n 1000 --seed 1 --strain 0.05 --every 0.005 \
+      --speedup 100 --out runs/pillar_n1000.h5
+    ;;
+  test)
+    install_packages
+    build build
+    ctest --test-dir build --output-on-failure -j "$JOBS"
+    build build-sanitize -DPILLAR_SANITIZE=ON
+    ctest --test-dir build-sanitize --output-on-failure -j "$JOBS" -L fast
+    ;;
+  *)
+    echo "usage: $0 run|test" >&2
+    exit 2
+    ;;
+esac

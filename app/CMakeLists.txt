@@ -5,6 +5,8 @@ add_executable(pillarlab-cli
   cli/progress_bar.cpp
   cli/run_command.cpp
   cli/stress_table.cpp
+  cli/analyze_command.cpp
+  cli/export_command.cpp
 )
 target_include_directories(pillarlab-cli PRIVATE cli)
 target_link_libraries(pillarlab-cli PRIVATE pillar_engine)

@@ -14,6 +14,16 @@ add_library(pillar_engine STATIC
   src/trajectory_writer.cpp
   src/trajectory_reader.cpp
   src/packing_file.cpp
+  src/analysis_file.cpp
+  src/export_lammps.cpp
+  src/export_h5md3d.cpp
+  src/measure_basic.cpp
+  src/measure_affine.cpp
+  src/measure_forces.cpp
+  src/measure_gr.cpp
+  src/measure_profiles.cpp
+  src/measure_shear_width.cpp
+  src/measure_crossover.cpp
 )
 target_include_directories(pillar_engine PUBLIC include PRIVATE src)
 target_link_libraries(pillar_engine PUBLIC Eigen3::Eigen PRIVATE hdf5::hdf5)

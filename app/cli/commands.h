@@ -8,4 +8,6 @@ namespace cli {
 int run_command(const std::vector<std::string>& words);
 int resume_command(const std::vector<std::string>& words);
 int pack_command(const std::vector<std::string>& words);
+int analyze_command(const std::vector<std::string>& words);
+int export_command(const std::vector<std::string>& words);
 }  // namespace cli

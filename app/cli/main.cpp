@@ -15,6 +15,8 @@ commands:
   run      generate or load a packing and compress it; writes run.h5 and run.csv
   resume   continue a run from the last frame of its trajectory
   pack     generate a jammed packing and save it
+  analyze  compute the study's measurements from a trajectory (CSV + HDF5 tables)
+  export   write a trajectory as LAMMPS dump text (OVITO) or 3D H5MD (MDAnalysis)
   version  print the program version
 )";
 }  // namespace
@@ -31,6 +33,8 @@ int main(int argc, char** argv) {
     if (command == "run") return cli::run_command(words);
     if (command == "resume") return cli::resume_command(words);
     if (command == "pack") return cli::pack_command(words);
+    if (command == "analyze") return cli::analyze_command(words);
+    if (command == "export") return cli::export_command(words);
     if (command == "version" || command == "--version") {
       std::cout << "PillarLab " << pillar::version() << "\n";
       return 0;

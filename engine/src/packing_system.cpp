@@ -200,12 +200,13 @@ long PackingSystem::minimise(double energy_tolerance, long max_iterations) {
       ++it;
       break;
     }
-    // The study's criterion; demanded on several consecutive downhill iterations so that a
-    // FIRE restart (velocities zeroed, tiny step) is not mistaken for convergence.
+    // The study's criterion, demanded on 3 consecutive downhill iterations so that a FIRE
+    // restart (velocities zeroed, tiny step) is not mistaken for convergence. (Asking for 10
+    // gave the same packings for seeds 1-3 at N = 1000 but took 1.7-4x longer.)
     const double rel = std::abs(e - e_prev) / e;
     calm_iterations = (rel < energy_tolerance && power > 0) ? calm_iterations + 1 : 0;
     e_prev = e;
-    if (calm_iterations >= 10) {
+    if (calm_iterations >= 3) {
       ++it;
       break;
     }

@@ -6,7 +6,8 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
 
-PACKAGES=(build-essential cmake ninja-build pkg-config libeigen3-dev libhdf5-dev qt6-base-dev)
+PACKAGES=(build-essential cmake ninja-build pkg-config libeigen3-dev libhdf5-dev qt6-base-dev
+  libqcustomplot-dev fontconfig fonts-dejavu-core)
 JOBS=$(nproc 2>/dev/null || echo 2)
 
 install_packages() {

@@ -1,6 +1,6 @@
 # Qt Test suites run by CTest. Labels: "fast" (seconds; also run under the sanitizers in CI)
 # and "slow" (minutes; CI runs them in Release).
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core Test)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Test)
 set(CMAKE_AUTOMOC ON)
 
 add_library(pillar_test_common INTERFACE)
@@ -28,10 +28,13 @@ pillar_add_test(tst_cli fast)
 pillar_add_test(tst_measure_affine fast)
 pillar_add_test(tst_measure_stats fast)
 pillar_add_test(tst_measure_profiles fast)
+pillar_add_test(tst_analysis_cli fast)
 pillar_add_test(tst_packing_large slow)
 pillar_add_test(tst_crash_safety slow)
 target_link_libraries(tst_trajectory PRIVATE hdf5::hdf5)  # writes foreign and damaged files
 add_dependencies(tst_cli pillarlab-cli)
+add_dependencies(tst_analysis_cli pillarlab-cli)
+target_link_libraries(tst_analysis_cli PRIVATE hdf5::hdf5 Qt6::Gui)
 add_dependencies(tst_crash_safety pillarlab-cli)
 
 add_subdirectory(bench)

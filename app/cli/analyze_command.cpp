@@ -17,6 +17,8 @@
 #include "pillar/measure.h"
 #include "pillar/trajectory.h"
 #include "pillar/units.h"
+#include "crossover_cloud.h"
+#include "trajectory_index.h"
 
 namespace cli {
 
@@ -40,55 +42,6 @@ tables, a unit on every column) and to CSV files in <run>.analysis/. The traject
   --out-dir <dir>      folder for the CSV tables (default <run>.analysis)
 )";
 
-struct Context {
-  pillar::TrajectoryReader& reader;
-  pillar::Params params;
-  std::vector<std::int64_t> steps;
-  std::int64_t frame_interval;
-  double height0_m, radius_m;
-  pillar::StudyUnits units;
-  std::map<std::int64_t, pillar::WorldState> cache;
-
-  const pillar::WorldState& frame(std::int64_t k) {
-    auto it = cache.find(k);
-    if (it == cache.end()) {
-      if (cache.size() > 64) cache.clear();  // bound memory on long files
-      it = cache.emplace(k, reader.state(k)).first;
-    }
-    return it->second;
-  }
-  double strain_of(std::int64_t k) const {
-    return double(steps[k]) * params.bar_velocity_m_per_s() * params.dt_s / height0_m;
-  }
-  // Frames apart for an interval tau (R/v_c); explains which output interval would serve.
-  std::int64_t frames_apart(double tau, const std::string& what) const {
-    const double needed_steps = pillar::measure::interval_s(params, tau) / params.dt_s;
-    const std::int64_t m = std::llround(needed_steps / double(frame_interval));
-    if (m < 1) {
-      const double every = needed_steps * params.bar_velocity_m_per_s() * params.dt_s / height0_m;
-      std::ostringstream s;
-      s << what << " needs frames " << tau << " R/v_c apart (" << std::llround(needed_steps)
-        << " steps), but this file has a frame every " << frame_interval
-        << " steps; rerun with --every " << every << " or smaller";
-      throw pillar::ParamError(s.str());
-    }
-    return m;
-  }
-  // Pairs (k, k + m) whose steps are exactly m frame intervals apart.
-  std::vector<std::pair<std::int64_t, std::int64_t>> pairs(std::int64_t m) const {
-    std::vector<std::pair<std::int64_t, std::int64_t>> out;
-    for (std::int64_t k = 0; k + m < std::int64_t(steps.size()); ++k)
-      if (steps[k + m] - steps[k] == m * frame_interval) out.push_back({k, k + m});
-    return out;
-  }
-  std::int64_t frame_near(double strain) const {
-    std::int64_t best = 0;
-    for (std::int64_t k = 0; k < std::int64_t(steps.size()); ++k)
-      if (std::abs(strain_of(k) - strain) < std::abs(strain_of(best) - strain)) best = k;
-    return best;
-  }
-};
-
 std::string label(double strain) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "e%.4f", strain);
@@ -99,14 +52,6 @@ std::vector<double> scaled(const std::vector<double>& v, double k) {
   std::vector<double> out(v.size());
   for (size_t i = 0; i < v.size(); ++i) out[i] = v[i] * k;
   return out;
-}
-
-double parse_tau(const Args& args, const char* key, double fallback) {
-  auto v = args.get(key);
-  if (!v) return fallback;
-  const size_t slash = v->find('/');
-  if (slash != std::string::npos) return std::stod(v->substr(0, slash)) / std::stod(v->substr(slash + 1));
-  return args.number(key, fallback);
 }
 
 }  // namespace
@@ -131,13 +76,11 @@ int analyze_command(const std::vector<std::string>& words) {
       else throw UsageError("unknown measurement '" + m + "' (see analyze --help)");
     }
   }
-  pillar::TrajectoryReader reader(path);
-  if (reader.frame_count() < 1) throw pillar::FileError("'" + path + "' has no complete frame");
-  const pillar::WorldState first = reader.state(0);
-  Context ctx{reader, reader.params(), reader.frame_steps(), reader.setting_int("frame_interval_steps", 1),
-              first.height0_m, 0.5 * reader.params().diameter_large_m, pillar::StudyUnits(reader.params()), {}};
-  const pillar::Params& p = ctx.params;
-  const double D = p.diameter_large_m, R = ctx.radius_m, R2 = R * R;
+  TrajectoryIndex ctx(path);
+  pillar::TrajectoryReader& reader = ctx.reader();
+  const pillar::WorldState first = ctx.frame(0);
+  const pillar::Params& p = ctx.params();
+  const double D = p.diameter_large_m, R = 0.5 * D, R2 = R * R;
   const double time_unit = R / p.bar_velocity_m_per_s();  // R/v_c in seconds of this run
   fs::path base(path);
   base.replace_extension("");
@@ -150,19 +93,12 @@ int analyze_command(const std::vector<std::string>& words) {
     std::replace(file.begin(), file.end(), '/', '_');
     pillar::write_csv(out_dir + "/" + file + ".csv", cols);
   };
-  // Strains for per-grain tables, boundaries and profiles.
-  std::vector<std::int64_t> chosen;
-  if (auto list = args.get("strains")) {
-    std::stringstream s(*list);
-    for (std::string e; std::getline(s, e, ',');) chosen.push_back(ctx.frame_near(std::stod(e)));
-  } else {
-    const double last = ctx.strain_of(std::int64_t(ctx.steps.size()) - 1);
-    for (double e = 0.05; e <= last + 1e-9; e += 0.05) chosen.push_back(ctx.frame_near(e));
-    chosen.push_back(std::int64_t(ctx.steps.size()) - 1);
-  }
-  std::sort(chosen.begin(), chosen.end());
-  chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
-  const auto& u = ctx.units;
+  const std::vector<std::int64_t> chosen = ctx.chosen_frames(parse_list(args.get("strains").value_or("")));
+  auto tau_of = [&](const char* key, double fallback) {
+    auto v = args.get(key);
+    return v ? parse_fraction(*v) : fallback;
+  };
+  const auto& u = ctx.units();
   std::vector<std::string> done;
 
   if (measures.count("stress") || measures.count("flow-stress")) {
@@ -216,7 +152,7 @@ int analyze_command(const std::vector<std::string>& words) {
     if (measures.count("pressure")) done.push_back("pressure");
   }
   if (measures.count("velocity") || measures.count("kappa")) {
-    const double tau = parse_tau(args, "velocity-dt", 2.0 / 15);
+    const double tau = tau_of("velocity-dt", 2.0 / 15);
     const auto pairs = ctx.pairs(ctx.frames_apart(tau, "the mean velocity"));
     std::vector<double> strain, kappa;
     for (auto [a, b] : pairs) {
@@ -235,10 +171,10 @@ int analyze_command(const std::vector<std::string>& words) {
     if (measures.count("velocity")) done.push_back("velocity");
   }
   if (measures.count("affine")) {
-    const double tau = parse_tau(args, "affine-dt", 2.0 / 15);
+    const double tau = tau_of("affine-dt", 2.0 / 15);
     const std::int64_t m = ctx.frames_apart(tau, "the affine fit");
     for (std::int64_t a : chosen) {
-      if (a + m >= std::int64_t(ctx.steps.size())) continue;
+      if (a + m >= ctx.frame_count()) continue;
       const auto fit = pillar::measure::affine_fit(ctx.frame(a), ctx.frame(a + m), 1.25 * D);
       table("affine/" + label(ctx.strain_of(a)),
             {{"eta_s", "", fit.eta_s}, {"J2_vc_per_R", "v_c / R", scaled(fit.j2_per_s, time_unit)},
@@ -264,7 +200,7 @@ int analyze_command(const std::vector<std::string>& words) {
     done.push_back("forces");
   }
   if (measures.count("shear-lines")) {
-    const double tau = parse_tau(args, "shear-dt", 8.0 / 15);
+    const double tau = tau_of("shear-dt", 8.0 / 15);
     std::vector<double> strain, angle, width, peak;
     for (auto [a, b] : ctx.pairs(ctx.frames_apart(tau, "the shear-line width"))) {
       const auto fit = pillar::measure::affine_fit(ctx.frame(a), ctx.frame(b), 1.25 * D);
@@ -282,41 +218,15 @@ int analyze_command(const std::vector<std::string>& words) {
     done.push_back("shear-lines");
   }
   if (measures.count("crossover")) {
-    // At least 8 start times spaced by (2/3) R/v_c, intervals {2, 4, ..., 128}/15 R/v_c.
-    const std::int64_t spacing = ctx.frames_apart(2.0 / 3, "the crossover start times");
-    std::vector<double> cloud_eta, cloud_d2, cloud_dt;
-    int starts_used = 0;
-    std::vector<std::string> skipped;
-    for (int k = 1; k <= 64; k *= 2) {
-      const double tau = 2.0 * k / 15;
-      std::int64_t m = 0;
-      try {
-        m = ctx.frames_apart(tau, "the crossover");
-      } catch (const pillar::ParamError&) {
-        skipped.push_back(std::to_string(2 * k) + "/15");
-        continue;
-      }
-      int starts = 0;
-      for (std::int64_t a = 0; a + m < std::int64_t(ctx.steps.size()) && starts < 8; a += spacing) {
-        const auto fit = pillar::measure::affine_fit(ctx.frame(a), ctx.frame(a + m), 1.25 * D);
-        for (size_t i = 0; i < fit.eta_s.size(); ++i)
-          if (std::isfinite(fit.d2min_m2[i])) {
-            cloud_eta.push_back(fit.eta_s[i]);
-            cloud_d2.push_back(fit.d2min_m2[i] / R2);
-            cloud_dt.push_back(tau);
-          }
-        ++starts;
-      }
-      starts_used = std::max(starts_used, starts);
-      if (starts < 8) skipped.push_back(std::to_string(2 * k) + "/15 (only " + std::to_string(starts) + " start times)");
+    const CrossoverCloud cloud = collect_crossover_cloud(ctx);
+    if (!cloud.missing.empty()) {
+      std::cerr << "note: crossover intervals (R/v_c) not fully available:";
+      for (const auto& m : cloud.missing) std::cerr << " " << m;
+      std::cerr << "; " << cloud.advice << "\n";
     }
-    if (!skipped.empty()) {
-      std::cerr << "note: crossover intervals not fully available (in R/v_c):";
-      for (const auto& s : skipped) std::cerr << " " << s;
-      std::cerr << ". The full protocol needs a run to 13.2 R of bar travel (strain "
-                << 13.2 * R / ctx.height0_m << ") with frames every (2/15) R/v_c (--every "
-                << (2.0 / 15) * R / ctx.height0_m << ")\n";
-    }
+    const auto& cloud_eta = cloud.eta_s;
+    const auto& cloud_d2 = cloud.d2min_R2;
+    const auto& cloud_dt = cloud.dt_R_over_vc;
     const auto fit = pillar::measure::fit_crossover(cloud_eta, cloud_d2);
     table("crossover_cloud", {{"dt_R_over_vc", "R/v_c", cloud_dt}, {"eta_s", "", cloud_eta}, {"D2min_R2", "R^2", cloud_d2}});
     table("crossover_bins", {{"eta_s", "", fit.bin_eta_s}, {"D2min_R2", "R^2", fit.bin_d2min_R2}, {"sem_R2", "R^2", fit.bin_sem}});

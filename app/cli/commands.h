@@ -10,4 +10,5 @@ int resume_command(const std::vector<std::string>& words);
 int pack_command(const std::vector<std::string>& words);
 int analyze_command(const std::vector<std::string>& words);
 int export_command(const std::vector<std::string>& words);
+int report_command(const std::vector<std::string>& words);
 }  // namespace cli

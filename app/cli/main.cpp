@@ -16,6 +16,7 @@ commands:
   resume   continue a run from the last frame of its trajectory
   pack     generate a jammed packing and save it
   analyze  compute the study's measurements from a trajectory (CSV + HDF5 tables)
+  report   write a folder of figures (PNG, PDF) from one or more trajectories
   export   write a trajectory as LAMMPS dump text (OVITO) or 3D H5MD (MDAnalysis)
   version  print the program version
 )";
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
     if (command == "pack") return cli::pack_command(words);
     if (command == "analyze") return cli::analyze_command(words);
     if (command == "export") return cli::export_command(words);
+    if (command == "report") return cli::report_command(words);
     if (command == "version" || command == "--version") {
       std::cout << "PillarLab " << pillar::version() << "\n";
       return 0;

@@ -1,0 +1,105 @@
+#include "plot_figure.h"
+
+#include <qcustomplot.h>
+
+#include <cmath>
+
+namespace report {
+
+QColor palette(int k) {
+  static const QColor colours[] = {QColor(0, 114, 178), QColor(213, 94, 0), QColor(0, 158, 115),
+                                   QColor(204, 121, 167), QColor(230, 159, 0), QColor(86, 180, 233),
+                                   QColor(0, 0, 0), QColor(240, 228, 66)};
+  return colours[k % 8];
+}
+
+bool save_plot(const PlotSpec& spec, const QString& base, QString* error) {
+  QCustomPlot plot;
+  plot.resize(800, 600);
+  QFont font("DejaVu Sans", 11);
+  plot.setFont(font);
+  for (QCPAxis* axis : {plot.xAxis, plot.yAxis}) {
+    axis->setLabelFont(font);
+    axis->setTickLabelFont(QFont("DejaVu Sans", 10));
+  }
+  plot.xAxis->setLabel(spec.x_label);
+  plot.yAxis->setLabel(spec.y_label);
+  if (!spec.title.isEmpty()) {
+    plot.plotLayout()->insertRow(0);
+    plot.plotLayout()->addElement(0, 0, new QCPTextElement(&plot, spec.title, QFont("DejaVu Sans", 13, QFont::Bold)));
+  }
+  auto log_axis = [](QCPAxis* axis) {
+    axis->setScaleType(QCPAxis::stLogarithmic);
+    axis->setTicker(QSharedPointer<QCPAxisTickerLog>(new QCPAxisTickerLog));
+    axis->setNumberFormat("eb");
+    axis->setNumberPrecision(0);
+  };
+  if (spec.log_x) log_axis(plot.xAxis);
+  if (spec.log_y) log_axis(plot.yAxis);
+  bool legend = false;
+  int k = 0;
+  for (const Series& s : spec.series) {
+    QVector<double> x, y;
+    for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      if ((spec.log_x && s.x[i] <= 0) || (spec.log_y && s.y[i] <= 0)) continue;
+      x.push_back(s.x[i]);
+      y.push_back(s.y[i]);
+    }
+    const QColor colour = s.colour.isValid() ? s.colour : palette(k);
+    QCPAbstractPlottable* item = nullptr;
+    if (s.style == Series::Curve) {
+      auto* curve = new QCPCurve(plot.xAxis, plot.yAxis);
+      curve->setData(x, y);
+      curve->setPen(QPen(colour, s.width));
+      item = curve;
+    } else {
+      QCPGraph* g = plot.addGraph();
+      g->setData(x, y, true);
+      if (s.style == Series::Points) {
+        g->setLineStyle(QCPGraph::lsNone);
+        g->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, colour, s.width));
+      } else {
+        g->setPen(QPen(colour, s.width));
+      }
+      item = g;
+    }
+    item->setName(s.name);
+    if (s.name.isEmpty()) item->removeFromLegend();
+    else legend = true;
+    ++k;
+  }
+  plot.legend->setVisible(legend);
+  if (spec.equal_aspect)  // outlines run along the sides: keep the legend out of their way
+    plot.axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignBottom | Qt::AlignHCenter);
+  plot.legend->setFont(QFont("DejaVu Sans", 10));
+  plot.rescaleAxes();
+  for (QCPAxis* axis : {plot.xAxis, plot.yAxis}) {  // a little air around the data
+    const QCPRange r = axis->range();
+    if (axis->scaleType() == QCPAxis::stLogarithmic) axis->setRange(r.lower / 1.5, r.upper * 1.5);
+    else axis->setRange(r.lower - 0.04 * r.size(), r.upper + 0.04 * r.size());
+  }
+  if (spec.equal_aspect) {
+    plot.replot();  // lays the axis rect out at the final size first
+    plot.xAxis->setScaleRatio(plot.yAxis, 1.0);
+  }
+  if (!spec.notes.isEmpty()) {
+    auto* text = new QCPItemText(&plot);
+    text->setPositionAlignment(Qt::AlignTop | Qt::AlignLeft);
+    text->position->setType(QCPItemPosition::ptAxisRectRatio);
+    text->position->setCoords(0.03, 0.04);
+    text->setText(spec.notes.join("\n"));
+    text->setFont(QFont("DejaVu Sans", 10));
+    text->setTextAlignment(Qt::AlignLeft);
+  }
+  plot.replot();
+  const bool png = plot.savePng(base + ".png", 800, 600, 2.0);
+  const bool pdf = plot.savePdf(base + ".pdf", 800, 600);
+  if (!png || !pdf) {
+    if (error) *error = "cannot write " + base + ".png/.pdf";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace report

@@ -7,7 +7,8 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
 
 PACKAGES=(build-essential cmake ninja-build pkg-config libeigen3-dev libhdf5-dev qt6-base-dev
-  libqcustomplot-dev fontconfig fonts-dejavu-core)
+  libqcustomplot-dev fontconfig fonts-dejavu-core libgl-dev libosmesa6-dev
+  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev)
 JOBS=$(nproc 2>/dev/null || echo 2)
 
 install_packages() {

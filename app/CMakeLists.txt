@@ -10,7 +10,35 @@ target_include_directories(pillar_report PUBLIC report)
 target_link_libraries(pillar_report PUBLIC pillar_engine Qt6::Gui Qt6::Widgets Qt6::PrintSupport
   QCustomPlotQt6::QCustomPlotQt6)
 
-# The command-line front end: run, resume, pack, analyze, report, export.
+# The renderer: OpenGL 3.3 core through a function table, OSMesa for headless frames, FFmpeg
+# for movies. Shaders from shaders/ are embedded at build time.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
+set(PILLAR_SHADERS ${PROJECT_SOURCE_DIR}/shaders/grain.vert ${PROJECT_SOURCE_DIR}/shaders/grain.frag
+  ${PROJECT_SOURCE_DIR}/shaders/flat.vert ${PROJECT_SOURCE_DIR}/shaders/flat.frag)
+set(PILLAR_SHADER_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/shader_sources.h)
+string(REPLACE ";" "|" PILLAR_SHADER_LIST "${PILLAR_SHADERS}")  # one shell word
+add_custom_command(OUTPUT ${PILLAR_SHADER_HEADER}
+  COMMAND ${CMAKE_COMMAND} "-DSHADERS=${PILLAR_SHADER_LIST}" -DOUT=${PILLAR_SHADER_HEADER}
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
+  VERBATIM
+  DEPENDS ${PILLAR_SHADERS} ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
+  COMMENT "Embedding shaders")
+add_library(pillar_render STATIC
+  render/gl_api.cpp
+  render/grain_renderer.cpp
+  render/osmesa_context.cpp
+  render/overlay.cpp
+  render/scene_builder.cpp
+  render/headless_renderer.cpp
+  render/mp4_writer.cpp
+  ${PILLAR_SHADER_HEADER}
+)
+target_include_directories(pillar_render PUBLIC render PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(pillar_render PUBLIC pillar_report PkgConfig::OSMESA PkgConfig::FFMPEG)
+
+# The command-line front end: run, resume, pack, analyze, report, render, export.
 add_executable(pillarlab-cli
   cli/main.cpp
   cli/cli_args.cpp
@@ -22,6 +50,7 @@ add_executable(pillarlab-cli
   cli/crossover_cloud.cpp
   cli/export_command.cpp
   cli/report_command.cpp
+  cli/render_command.cpp
 )
 target_include_directories(pillarlab-cli PRIVATE cli)
-target_link_libraries(pillarlab-cli PRIVATE pillar_engine pillar_report)
+target_link_libraries(pillarlab-cli PRIVATE pillar_engine pillar_report pillar_render)

@@ -38,3 +38,10 @@ target_link_libraries(tst_analysis_cli PRIVATE hdf5::hdf5 Qt6::Gui)
 add_dependencies(tst_crash_safety pillarlab-cli)
 
 add_subdirectory(bench)
+
+# Renderer tests (OSMesa: no display needed).
+add_executable(tst_render_golden app/tst_render_golden.cpp)
+target_link_libraries(tst_render_golden PRIVATE pillar_render Qt6::Test)
+target_compile_definitions(tst_render_golden PRIVATE PILLAR_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+add_test(NAME tst_render_golden COMMAND tst_render_golden)
+set_tests_properties(tst_render_golden PROPERTIES LABELS fast TIMEOUT 300 ENVIRONMENT "QT_QPA_PLATFORM=offscreen")

@@ -11,4 +11,5 @@ int pack_command(const std::vector<std::string>& words);
 int analyze_command(const std::vector<std::string>& words);
 int export_command(const std::vector<std::string>& words);
 int report_command(const std::vector<std::string>& words);
+int render_command(const std::vector<std::string>& words);
 }  // namespace cli

@@ -17,6 +17,7 @@ commands:
   pack     generate a jammed packing and save it
   analyze  compute the study's measurements from a trajectory (CSV + HDF5 tables)
   report   write a folder of figures (PNG, PDF) from one or more trajectories
+  render   frames of a trajectory to PNG and MP4 with no display (OSMesa)
   export   write a trajectory as LAMMPS dump text (OVITO) or 3D H5MD (MDAnalysis)
   version  print the program version
 )";
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
     if (command == "analyze") return cli::analyze_command(words);
     if (command == "export") return cli::export_command(words);
     if (command == "report") return cli::report_command(words);
+    if (command == "render") return cli::render_command(words);
     if (command == "version" || command == "--version") {
       std::cout << "PillarLab " << pillar::version() << "\n";
       return 0;

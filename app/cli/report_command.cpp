@@ -33,8 +33,10 @@ are overlaid; grain maps, g(r), p(x/W) and the crossover come from the first run
   --interval <tau>     interval of v, J2 and D2min maps in R/v_c (default 2/15)
 )";
 
+}  // namespace
+
 // QCustomPlot and QPainter need a QApplication; without a display it runs offscreen.
-void ensure_application() {
+void ensure_gui_application() {
   if (QCoreApplication::instance()) return;
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
   static int argc = 1;
@@ -42,6 +44,8 @@ void ensure_application() {
   static char* argv[] = {name, nullptr};
   static QApplication app(argc, argv);
 }
+
+namespace {
 
 QString run_name(const std::string& path) { return QString::fromStdString(std::filesystem::path(path).stem().string()); }
 
@@ -57,7 +61,7 @@ int report_command(const std::vector<std::string>& words) {
   }
   args.check_known({"out", "strains", "boundary-strain", "colormap", "interval"}, false);
   if (args.positional().empty()) throw UsageError("report needs at least one trajectory (see --help)");
-  ensure_application();
+  ensure_gui_application();
   std::vector<std::unique_ptr<TrajectoryIndex>> runs;
   for (const auto& p : args.positional()) runs.push_back(std::make_unique<TrajectoryIndex>(p));
   std::filesystem::path first_path(args.positional()[0]);

@@ -83,10 +83,12 @@ void draw(QPainter& p, const QRectF& page, const pillar::WorldState& s, const st
   const QRectF cb(page.right() - bar_w + pad * 0.5, area.top() + area.height() * 0.1, bar_w * 0.22, area.height() * 0.8);
   const int steps = 128;
   p.setPen(Qt::NoPen);
+  p.setRenderHint(QPainter::Antialiasing, false);  // no seams between the gradient's strips
   for (int k = 0; k < steps; ++k) {
     p.setBrush(colormap_color(style.colormap, (k + 0.5) / steps));
     p.drawRect(QRectF(cb.left(), cb.bottom() - (k + 1) * cb.height() / steps, cb.width(), cb.height() / steps + 0.5));
   }
+  p.setRenderHint(QPainter::Antialiasing, true);
   p.setPen(QPen(Qt::black, 1));
   p.setBrush(Qt::NoBrush);
   p.drawRect(cb);

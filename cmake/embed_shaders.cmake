@@ -1,0 +1,18 @@
+# Writes OUT: a header with each shader in SHADERS as a raw string constant, named after its file
+# (grain.vert -> kGrainVert). Run at build time, so editing a shader rebuilds what uses it.
+string(REPLACE "|" ";" SHADERS "${SHADERS}")
+set(content "// Generated from shaders/ by cmake/embed_shaders.cmake. Do not edit.\n#pragma once\nnamespace render::shaders {\n")
+foreach(file ${SHADERS})
+  get_filename_component(name ${file} NAME_WE)
+  get_filename_component(ext ${file} EXT)
+  string(SUBSTRING ${name} 0 1 first)
+  string(TOUPPER ${first} first)
+  string(SUBSTRING ${name} 1 -1 rest)
+  string(SUBSTRING ${ext} 1 1 efirst)
+  string(TOUPPER ${efirst} efirst)
+  string(SUBSTRING ${ext} 2 -1 erest)
+  file(READ ${file} source)
+  string(APPEND content "inline constexpr const char* k${first}${rest}${efirst}${erest} = R\"glsl(${source})glsl\";\n")
+endforeach()
+string(APPEND content "}  // namespace render::shaders\n")
+file(WRITE ${OUT} "${content}")

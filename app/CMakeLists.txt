@@ -1,5 +1,5 @@
 # Figures for papers (Qt: QCustomPlot plots, QPainter grain maps); shared by the CLI and the GUI.
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets PrintSupport)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets PrintSupport OpenGL OpenGLWidgets)
 find_package(QCustomPlotQt6 REQUIRED)
 add_library(pillar_report STATIC
   report/colormap.cpp
@@ -54,3 +54,19 @@ add_executable(pillarlab-cli
 )
 target_include_directories(pillarlab-cli PRIVATE cli)
 target_link_libraries(pillarlab-cli PRIVATE pillar_engine pillar_report pillar_render)
+
+# The desktop app: the engine on a worker thread, the GL view, plots, panels.
+set(CMAKE_AUTOMOC ON)
+add_library(pillar_gui STATIC
+  sim/sim_worker.cpp
+  ui/affine_local.cpp
+  ui/viewport_widget.cpp
+  ui/plot_panel.cpp
+  ui/parameter_panel.cpp
+  ui/inspector_panel.cpp
+  ui/main_window.cpp
+)
+target_include_directories(pillar_gui PUBLIC sim ui)
+target_link_libraries(pillar_gui PUBLIC pillar_render Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets)
+add_executable(pillarlab main.cpp)
+target_link_libraries(pillarlab PRIVATE pillar_gui)

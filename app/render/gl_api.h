@@ -10,6 +10,13 @@
 
 namespace render {
 
+// OpenGL 1.1 entry points, typed here: when Qt's headers include GL/gl.h first, glcorearb.h
+// skips its own 1.1 typedefs.
+using PillarDrawArrays = void(APIENTRYP)(GLenum mode, GLint first, GLsizei count);
+using PillarGenTextures = void(APIENTRYP)(GLsizei n, GLuint* textures);
+using PillarBindTexture = void(APIENTRYP)(GLenum target, GLuint texture);
+using PillarDeleteTextures = void(APIENTRYP)(GLsizei n, const GLuint* textures);
+
 #define PILLAR_GL_FUNCTIONS(X)                                                                 \
   X(PFNGLGETSTRINGPROC, GetString)                                                             \
   X(PFNGLGETERRORPROC, GetError)                                                               \
@@ -19,6 +26,7 @@ namespace render {
   X(PFNGLENABLEPROC, Enable)                                                                   \
   X(PFNGLDISABLEPROC, Disable)                                                                 \
   X(PFNGLBLENDFUNCPROC, BlendFunc)                                                             \
+  X(PFNGLBLENDFUNCSEPARATEPROC, BlendFuncSeparate)                                             \
   X(PFNGLGENBUFFERSPROC, GenBuffers)                                                           \
   X(PFNGLBINDBUFFERPROC, BindBuffer)                                                           \
   X(PFNGLBUFFERDATAPROC, BufferData)                                                           \
@@ -48,11 +56,11 @@ namespace render {
   X(PFNGLUNIFORM2FPROC, Uniform2f)                                                             \
   X(PFNGLUNIFORM4FPROC, Uniform4f)                                                             \
   X(PFNGLUNIFORM1IPROC, Uniform1i)                                                             \
-  X(PFNGLDRAWARRAYSPROC, DrawArrays)                                                           \
+  X(PillarDrawArrays, DrawArrays)                                                           \
   X(PFNGLDRAWARRAYSINSTANCEDPROC, DrawArraysInstanced)                                         \
-  X(PFNGLGENTEXTURESPROC, GenTextures)                                                         \
-  X(PFNGLBINDTEXTUREPROC, BindTexture)                                                         \
-  X(PFNGLDELETETEXTURESPROC, DeleteTextures)                                                   \
+  X(PillarGenTextures, GenTextures)                                                         \
+  X(PillarBindTexture, BindTexture)                                                         \
+  X(PillarDeleteTextures, DeleteTextures)                                                   \
   X(PFNGLTEXIMAGE2DPROC, TexImage2D)                                                           \
   X(PFNGLTEXPARAMETERIPROC, TexParameteri)                                                     \
   X(PFNGLACTIVETEXTUREPROC, ActiveTexture)                                                     \

@@ -171,6 +171,8 @@ void GrainRenderer::set_colormap(report::Colormap map) {
   gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  gl.PixelStorei(GL_UNPACK_ALIGNMENT, 4);  // back to the default for whoever shares the context
+  gl.BindTexture(GL_TEXTURE_2D, 0);
   colormap_loaded_ = int(map);
 }
 
@@ -180,7 +182,9 @@ void GrainRenderer::draw(const Camera2D& cam, int width, int height, const Colou
   gl.ClearColor(1, 1, 1, 1);
   gl.Clear(GL_COLOR_BUFFER_BIT);
   gl.Enable(GL_BLEND);
-  gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  // Colour blends by alpha; destination alpha stays 1, so a compositor (QOpenGLWidget) sees an
+  // opaque frame and anti-aliased edges do not turn translucent.
+  gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   const float sx = float(2 * cam.px_per_D / width), sy = float(2 * cam.px_per_D / height);
   const float ox = float(-cam.centre_x) * sx, oy = float(-cam.centre_y) * sy;
   set_colormap(colours.map);
@@ -209,6 +213,8 @@ void GrainRenderer::draw(const Camera2D& cam, int width, int height, const Colou
   }
   gl.BindVertexArray(0);
   gl.UseProgram(0);
+  gl.BindTexture(GL_TEXTURE_2D, 0);
+  gl.Disable(GL_BLEND);
 }
 
 }  // namespace render

@@ -1,0 +1,53 @@
+// Commands from the GUI to the engine thread, applied between steps. Short-locked queue; play and
+// stop are atomic flags (design.md, "Commands").
+#pragma once
+#include <deque>
+#include <mutex>
+#include <optional>
+#include <variant>
+
+#include "pillar/params.h"
+#include "scene_builder.h"
+
+namespace sim {
+
+struct SetParams {
+  pillar::Params params;  // restarts the run; a new packing if N or the seed changed
+};
+struct Reset {};
+struct StepOnce {
+  int steps = 1;
+};
+struct SetField {
+  render::Field field;
+  bool chains = false;
+};
+struct SetInspector {
+  bool wanted = false;  // the inspector needs positions one interval earlier
+};
+using Command = std::variant<SetParams, Reset, StepOnce, SetField, SetInspector>;
+
+class CommandQueue {
+ public:
+  void push(Command c) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    queue_.push_back(std::move(c));
+  }
+  std::optional<Command> pop() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (queue_.empty()) return std::nullopt;
+    Command c = std::move(queue_.front());
+    queue_.pop_front();
+    return c;
+  }
+  size_t size() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return queue_.size();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::deque<Command> queue_;
+};
+
+}  // namespace sim

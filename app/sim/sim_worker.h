@@ -1,0 +1,75 @@
+// The engine thread: owns the World, steps it in time slices, applies queued commands between
+// steps only, publishes a snapshot at most 60 times a second and sends plot samples in batches
+// about 10 times a second. The GUI never touches the World (design.md).
+#pragma once
+#include <QObject>
+#include <QThread>
+#include <QVector>
+#include <atomic>
+#include <memory>
+
+#include "commands.h"
+#include "pillar/packing.h"
+#include "pillar/world.h"
+#include "snapshot.h"
+#include "snapshot_buffer.h"
+
+namespace sim {
+
+struct Sample {
+  double strain, stress_mgmu_per_D, bar_force_mgmu, kappa;  // kappa NaN until an interval exists
+};
+
+class SimWorker : public QThread {
+  Q_OBJECT
+ public:
+  explicit SimWorker(QObject* parent = nullptr);
+  ~SimWorker() override;
+
+  // Thread-safe, from any thread.
+  void post(Command c) { commands_.push(std::move(c)); }
+  void set_playing(bool on) { playing_ = on; }
+  bool playing() const { return playing_; }
+  void request_stop() { stop_ = true; }
+  TripleBuffer<Snapshot>& snapshots() { return snapshots_; }
+  std::uint64_t commands_applied() const { return applied_; }
+  pillar::Params params() const;  // the parameters of the current run (copy, locked)
+
+ signals:
+  void samples_ready(QVector<sim::Sample> samples);  // batched, in order, nothing dropped
+  void run_reset(double width0_D, double height0_D);  // a new run started (plots clear)
+  void packing_progress(double fraction, QString status);
+  void message(QString text);                          // errors and warnings, for the status bar
+  void snapshot_published();                           // coalesced by the GUI
+
+ protected:
+  void run() override;
+
+ private:
+  void apply(Command& c);
+  void start_run(const pillar::Params& p);
+  void publish();
+  void remember_positions();
+  const std::vector<double>* positions_before() const;
+
+  std::atomic<bool> playing_{false}, stop_{false};
+  std::atomic<std::uint64_t> applied_{0};
+  CommandQueue commands_;
+  TripleBuffer<Snapshot> snapshots_;
+  std::unique_ptr<pillar::World> world_;
+  pillar::Packing packing_;
+  pillar::Params params_;
+  mutable std::mutex params_mutex_;
+  render::Field field_ = render::Field::Speed;
+  bool chains_ = false, inspector_ = false;
+  // Positions every interval/8 steps, for J2, D2min, mean speed and kappa one interval back.
+  std::vector<std::vector<double>> ring_x_, ring_y_;
+  std::vector<std::int64_t> ring_step_;
+  std::vector<double> ring_bar_force_;
+  std::int64_t interval_steps_ = 1;
+  std::uint64_t sequence_ = 0;
+  QVector<Sample> pending_;
+  double steps_per_second_ = 0;
+};
+
+}  // namespace sim

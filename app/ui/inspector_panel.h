@@ -1,0 +1,17 @@
+// The grain inspector: the selected grain's identity, neighbours within R_c, and the affine fit
+// of its neighbourhood over the last interval (eta_s, D2min, speed), beside the view's ellipse.
+#pragma once
+#include <QLabel>
+
+#include "snapshot.h"
+
+namespace ui {
+
+class InspectorPanel : public QLabel {
+  Q_OBJECT
+ public:
+  explicit InspectorPanel(QWidget* parent = nullptr);
+  void show_grain(const sim::Snapshot* s, int grain, const QString& field_label, float field_value);
+};
+
+}  // namespace ui

@@ -1,0 +1,217 @@
+#include "main_window.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QInputDialog>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QProgressBar>
+#include <QStatusBar>
+#include <QTabWidget>
+#include <QTimer>
+#include <QToolBar>
+#include <cmath>
+
+#include "inspector_panel.h"
+#include "parameter_panel.h"
+#include "plot_panel.h"
+
+namespace ui {
+
+MainWindow::MainWindow(const pillar::Params& initial, QWidget* parent) : QMainWindow(parent) {
+  setWindowTitle("PillarLab");
+  resize(1280, 800);
+  worker_ = new sim::SimWorker(this);
+  viewport_ = new ViewportWidget(worker_->snapshots(), this);
+  setCentralWidget(viewport_);
+  plots_ = new PlotPanel;
+  parameters_ = new ParameterPanel;
+  inspector_ = new InspectorPanel;
+  auto* tabs = new QTabWidget;
+  tabs->addTab(plots_, "Plots");
+  tabs->addTab(parameters_, "Parameters");
+  tabs->addTab(inspector_, "Inspector");
+  auto* dock = new QDockWidget("Panels", this);
+  dock->setObjectName("panels");
+  dock->setWidget(tabs);
+  dock->setMinimumWidth(380);
+  addDockWidget(Qt::RightDockWidgetArea, dock);
+  status_ = new QLabel;
+  progress_ = new QProgressBar;
+  progress_->setMaximumWidth(220);
+  progress_->setVisible(false);
+  statusBar()->addWidget(status_, 1);
+  statusBar()->addPermanentWidget(progress_);
+  build_toolbar();
+  build_menus();
+
+  // Engine -> GUI: queued signals (the worker lives on its own thread).
+  connect(worker_, &sim::SimWorker::samples_ready, plots_, &PlotPanel::add);
+  connect(worker_, &sim::SimWorker::run_reset, this, [this](double, double) {
+    plots_->clear();
+    parameters_->show_params(worker_->params());
+    viewport_->fit_view();
+  });
+  connect(worker_, &sim::SimWorker::packing_progress, this, [this](double f, const QString& s) {
+    progress_->setVisible(f < 1.0);
+    progress_->setValue(int(100 * f));
+    status_->setText("packing: " + s);
+  });
+  connect(worker_, &sim::SimWorker::message, this, [this](const QString& m) {
+    statusBar()->showMessage(m, 15000);
+    if (m.startsWith("stopped")) play_->setChecked(false);
+  });
+  // One coalesced repaint at a time, however fast snapshots arrive.
+  connect(worker_, &sim::SimWorker::snapshot_published, this, [this] {
+    if (repaint_pending_) return;
+    repaint_pending_ = true;
+    QTimer::singleShot(15, this, [this] {
+      repaint_pending_ = false;
+      viewport_->update();
+    });
+  });
+  connect(viewport_, &ViewportWidget::frame_shown, this, &MainWindow::update_status);
+  connect(viewport_, &ViewportWidget::grain_selected, this, [this, tabs](int i) {
+    worker_->post(sim::SetInspector{i >= 0});
+    if (i >= 0) tabs->setCurrentWidget(inspector_);
+    update_status();
+  });
+  connect(parameters_, &ParameterPanel::apply_requested, this, [this](pillar::Params p) {
+    worker_->post(sim::SetParams{p});
+  });
+  parameters_->show_params(initial);
+  worker_->post(sim::SetParams{initial});
+  send_field();
+  worker_->start();
+}
+
+MainWindow::~MainWindow() {
+  worker_->request_stop();
+  worker_->wait();
+}
+
+void MainWindow::build_toolbar() {
+  QToolBar* bar = addToolBar("Simulation");
+  bar->setObjectName("simulation");
+  play_ = bar->addAction("Play");
+  play_->setCheckable(true);
+  play_->setShortcut(Qt::Key_Space);
+  play_->setToolTip("Play or pause the compression (Space)");
+  connect(play_, &QAction::toggled, this, [this](bool on) {
+    worker_->set_playing(on);
+    play_->setText(on ? "Pause" : "Play");
+  });
+  QAction* step = bar->addAction("Step", this, &MainWindow::step_once);
+  step->setShortcut(Qt::Key_S);
+  step->setToolTip("Advance 100 steps (S)");
+  QAction* reset = bar->addAction("Reset", this, &MainWindow::reset_run);
+  reset->setShortcut(QKeySequence("Ctrl+R"));
+  reset->setToolTip("Restart the run from the packing (Ctrl+R)");
+  QAction* fit = bar->addAction("Fit", viewport_, &ViewportWidget::fit_view);
+  fit->setShortcut(Qt::Key_F);
+  fit->setToolTip("Fit the pillar into the view (F)");
+  bar->addSeparator();
+  field_box_ = new QComboBox;
+  field_box_->addItems({"species", "speed |v| [v_c]", "J2 [v_c/R]", "D2min [R^2]", "F_n [m g mu]", "F_t [m g mu]", "substrate friction [m_i g mu]"});
+  field_box_->setCurrentIndex(1);
+  field_box_->setToolTip("What colours the grains");
+  bar->addWidget(field_box_);
+  colormap_box_ = new QComboBox;
+  colormap_box_->addItems(report::colormap_names());
+  bar->addWidget(colormap_box_);
+  log_box_ = new QCheckBox("log");
+  chains_box_ = new QCheckBox("force chains");
+  bar->addWidget(log_box_);
+  bar->addWidget(chains_box_);
+  auto changed = [this] {
+    DisplayOptions d;
+    d.colormap = report::colormap_from_name(colormap_box_->currentText());
+    d.log = log_box_->isChecked();
+    d.chains = chains_box_->isChecked();
+    viewport_->set_display(d);
+    send_field();
+  };
+  connect(field_box_, &QComboBox::currentIndexChanged, this, [this, changed](int i) {
+    log_box_->setChecked(render::field_prefers_log(render::Field(i)));
+    changed();
+  });
+  connect(colormap_box_, &QComboBox::currentIndexChanged, this, changed);
+  connect(log_box_, &QCheckBox::toggled, this, changed);
+  connect(chains_box_, &QCheckBox::toggled, this, changed);
+}
+
+void MainWindow::build_menus() {
+  QMenu* file = menuBar()->addMenu("&File");
+  file->addAction("Export view as PNG...", this, [this] {
+    const QString path = QFileDialog::getSaveFileName(this, "Export view", "pillar.png", "PNG (*.png)");
+    if (path.isEmpty()) return;
+    bool ok = false;
+    const int width = QInputDialog::getInt(this, "Export view", "width in pixels", 2400, 320, 8000, 1, &ok);
+    if (ok && !export_view(path, width, int(width * double(viewport_->height()) / viewport_->width())))
+      QMessageBox::warning(this, "Export view", "Could not write " + path);
+  });
+  file->addAction("Export plots...", this, [this] {
+    const QString path = QFileDialog::getSaveFileName(this, "Export plots", "plots.pdf", "PDF (*.pdf);;PNG (*.png)");
+    if (path.isEmpty()) return;
+    const QString ext = path.endsWith(".png", Qt::CaseInsensitive) ? "png" : "pdf";
+    if (!plots_->save(path.left(path.lastIndexOf('.')), ext)) QMessageBox::warning(this, "Export plots", "Could not write the plots");
+  });
+  file->addSeparator();
+  file->addAction("Quit", QKeySequence::Quit, this, &QWidget::close);
+  QMenu* sim_menu = menuBar()->addMenu("&Simulation");
+  sim_menu->addAction(play_);
+  sim_menu->addAction("Step 100", this, &MainWindow::step_once);
+  sim_menu->addAction("Reset", this, &MainWindow::reset_run);
+  QMenu* view = menuBar()->addMenu("&View");
+  view->addAction("Fit view", viewport_, &ViewportWidget::fit_view);
+  presentation_ = view->addAction("Presentation mode");
+  presentation_->setCheckable(true);
+  presentation_->setShortcut(Qt::Key_F11);
+  connect(presentation_, &QAction::toggled, this, [this](bool on) {
+    QFont f = QApplication::font();
+    f.setPointSizeF(on ? 16 : 10);
+    QApplication::setFont(f);
+    on ? showFullScreen() : showNormal();
+  });
+  QMenu* help = menuBar()->addMenu("&Help");
+  help->addAction("About PillarLab", this, [this] {
+    QMessageBox::about(this, "PillarLab",
+                       "PillarLab: quasistatic compression of a 2D granular pillar (Li et al., PRE 91, 062212, 2015).\n"
+                       "Space plays/pauses, S steps, Ctrl+R resets, F fits; wheel zooms, right-drag pans, "
+                       "double-click inspects a grain.");
+  });
+}
+
+void MainWindow::set_field(render::Field f) { field_box_->setCurrentIndex(int(f)); }
+
+void MainWindow::send_field() {
+  worker_->post(sim::SetField{render::Field(field_box_->currentIndex()), chains_box_->isChecked()});
+}
+
+void MainWindow::toggle_play() { play_->toggle(); }
+void MainWindow::step_once() { worker_->post(sim::StepOnce{100}); }
+void MainWindow::reset_run() { worker_->post(sim::Reset{}); }
+
+bool MainWindow::export_view(const QString& path, int width, int height) {
+  QImage image = viewport_->grab_with_overlay();  // the view as drawn, colour and scale bar burned in
+  if (image.isNull()) return false;
+  if (image.width() != width) image = image.scaled(width, height, Qt::KeepAspectRatio, Qt::SmoothTransformation);
+  return image.save(path);
+}
+
+void MainWindow::update_status() {
+  const sim::Snapshot* s = viewport_->current();
+  if (!s) return;
+  status_->setText(QString("step %1   strain %2   stress %3 m g mu/D   %4 steps/s")
+                       .arg(s->step).arg(s->strain, 0, 'f', 4).arg(s->stress_mgmu_per_D, 0, 'f', 2)
+                       .arg(s->steps_per_second, 0, 'f', 0));
+  const int g = viewport_->selected();
+  inspector_->show_grain(s, g, field_box_->currentText(), g >= 0 && g < s->scene.size() ? s->scene.value[g] : NAN);
+}
+
+}  // namespace ui

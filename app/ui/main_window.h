@@ -1,0 +1,57 @@
+// The main window: the view, a toolbar (play, step, reset, fit, field, colormap, log, chains), docks
+// for plots, parameters and the inspector, menus with shortcuts, and export of figures.
+#pragma once
+#include <QMainWindow>
+
+#include "sim_worker.h"
+#include "viewport_widget.h"
+
+class QAction;
+class QComboBox;
+class QCheckBox;
+class QLabel;
+class QProgressBar;
+
+namespace ui {
+
+class PlotPanel;
+class ParameterPanel;
+class InspectorPanel;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  explicit MainWindow(const pillar::Params& initial, QWidget* parent = nullptr);
+  ~MainWindow() override;
+  sim::SimWorker& worker() { return *worker_; }
+  ViewportWidget& viewport() { return *viewport_; }
+  PlotPanel& plots() { return *plots_; }
+  ParameterPanel& parameters() { return *parameters_; }
+  void set_field(render::Field f);
+  bool export_view(const QString& path, int width, int height);  // PNG with colour and scale bar
+
+ public slots:
+  void toggle_play();
+  void step_once();
+  void reset_run();
+
+ private:
+  void send_field();
+  void build_toolbar();
+  void build_menus();
+  void update_status();
+
+  sim::SimWorker* worker_;
+  ViewportWidget* viewport_;
+  PlotPanel* plots_;
+  ParameterPanel* parameters_;
+  InspectorPanel* inspector_;
+  QAction *play_, *presentation_;
+  QComboBox *field_box_, *colormap_box_;
+  QCheckBox *log_box_, *chains_box_;
+  QLabel* status_;
+  QProgressBar* progress_;
+  bool repaint_pending_ = false;
+};
+
+}  // namespace ui

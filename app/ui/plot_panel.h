@@ -1,0 +1,29 @@
+// Live plots in the study's units: stress-strain with the current point marked, F_bar and kappa.
+// Samples arrive in batches (~10 per second); one coalesced replot per batch.
+#pragma once
+#include <QWidget>
+
+#include "sim_worker.h"
+
+class QCustomPlot;
+class QCPGraph;
+
+namespace ui {
+
+class PlotPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit PlotPanel(QWidget* parent = nullptr);
+  void clear();
+  void add(const QVector<sim::Sample>& samples);
+  int sample_count() const { return count_; }
+  // Writes the three plots as <base>_stress.<ext> etc.; ext png, pdf or svg-less (png/pdf).
+  bool save(const QString& base, const QString& ext);
+
+ private:
+  QCustomPlot *stress_, *force_, *kappa_;
+  QCPGraph *stress_graph_, *current_, *force_graph_, *kappa_graph_;
+  int count_ = 0;
+};
+
+}  // namespace ui

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # One entry point for setting up PillarLab on Debian 12:
-#   ./pillarlab.sh run    install missing packages (as root), build (Release), run the main job
+#   ./pillarlab.sh run    install missing packages (as root), build (Release), run the main job:
+#                         the desktop app if there is a display, else a headless run and movie
 #   ./pillarlab.sh test   install, build, run the whole test suite (Release: fast + slow), then
 #                         build with AddressSanitizer + UBSan and run the fast tests again
 set -euo pipefail
@@ -40,17 +41,25 @@ case "${1:-}" in
   run)
     install_packages
     build build
+    if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then
+      # The desktop app on the study's N = 1000 pillar.
+      exec ./build/app/pillarlab --n 1000 --seed 1
+    fi
+    # No display: the headless main job. The N = 1000 pillar to strain 0.05 (bar speed-up 100),
+    # then a movie of it coloured by speed, rendered with the app's renderer through OSMesa.
     mkdir -p runs
-    # The headless main job: the study's N = 1000 pillar to strain 0.05, bar speed-up 100.
-    exec ./build/app/pillarlab-cli run --n 1000 --seed 1 --strain 0.05 --every 0.005 \
+    ./build/app/pillarlab-cli run --n 1000 --seed 1 --strain 0.05 --every 0.0005 \
       --speedup 100 --out runs/pillar_n1000.h5
+    exec ./build/app/pillarlab-cli render runs/pillar_n1000.h5 --field v \
+      --movie runs/pillar_n1000.mp4
     ;;
   test)
     install_packages
     build build
     ctest --test-dir build --output-on-failure -j "$JOBS"
     build build-sanitize -DPILLAR_SANITIZE=ON
-    ctest --test-dir build-sanitize --output-on-failure -j "$JOBS" -L fast
+    LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp" \
+      ctest --test-dir build-sanitize --output-on-failure -j "$JOBS" -L fast
     ;;
   *)
     echo "usage: $0 run|test" >&2

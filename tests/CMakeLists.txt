@@ -45,3 +45,26 @@ target_link_libraries(tst_render_golden PRIVATE pillar_render Qt6::Test)
 target_compile_definitions(tst_render_golden PRIVATE PILLAR_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 add_test(NAME tst_render_golden COMMAND tst_render_golden)
 set_tests_properties(tst_render_golden PROPERTIES LABELS fast TIMEOUT 300 ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+
+# The app's engine thread and hand-off (no display needed).
+add_executable(tst_snapshot_buffer app/tst_snapshot_buffer.cpp)
+target_link_libraries(tst_snapshot_buffer PRIVATE pillar_gui Qt6::Test)
+add_test(NAME tst_snapshot_buffer COMMAND tst_snapshot_buffer)
+add_executable(tst_sim_worker app/tst_sim_worker.cpp)
+target_link_libraries(tst_sim_worker PRIVATE pillar_gui Qt6::Test)
+add_test(NAME tst_sim_worker COMMAND tst_sim_worker)
+set_tests_properties(tst_snapshot_buffer tst_sim_worker PROPERTIES LABELS fast TIMEOUT 600
+  ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+
+# The real window needs an X server: run under xvfb-run (QOpenGLWidget crashes offscreen).
+find_program(XVFB_RUN xvfb-run REQUIRED)
+add_executable(tst_main_window app/tst_main_window.cpp)
+target_link_libraries(tst_main_window PRIVATE pillar_gui Qt6::Test)
+add_test(NAME tst_main_window COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:tst_main_window>)
+set_tests_properties(tst_main_window PROPERTIES LABELS "fast;gui" TIMEOUT 600)
+if(PILLAR_SANITIZE)
+  # Mesa's DRI driver is dlopen'ed by GLX and unloaded before LeakSanitizer reports, so its
+  # allocations show as "<unknown module>" and cannot be suppressed by name: leak checking is off
+  # for this one test; AddressSanitizer's other checks and UBSan stay on.
+  set_tests_properties(tst_main_window PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()

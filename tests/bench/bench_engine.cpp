@@ -3,7 +3,7 @@
 // bar speed-up of 1000, then times steps at the study's dt and v_c. Prints CSV:
 //   n,ns_per_grain_step,contacts_per_grain,peak_mb
 // peak_mb is the process's peak resident memory after that N (packing generation included).
-// Usage: bench_engine [--n 1000,4000,16000] [--steps 3000] [--packings DIR]
+// Usage: bench_engine [--n 1000,4000,16000] [--steps 3000] [--packings DIR] [--skin D]
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   std::vector<int> sizes{1000, 4000, 16000};
   long timed_steps = 3000;
   std::string dir = "bench-packings";
+  double skin_D = pillar::Params{}.skin_over_D;
   for (int k = 1; k + 1 < argc; k += 2) {
     if (!std::strcmp(argv[k], "--n")) {
       sizes.clear();
@@ -26,6 +27,8 @@ int main(int argc, char** argv) {
       timed_steps = std::atol(argv[k + 1]);
     } else if (!std::strcmp(argv[k], "--packings")) {
       dir = argv[k + 1];
+    } else if (!std::strcmp(argv[k], "--skin")) {
+      skin_D = std::atof(argv[k + 1]);
     }
   }
   std::printf("n,ns_per_grain_step,contacts_per_grain,peak_mb\n");
@@ -34,6 +37,7 @@ int main(int argc, char** argv) {
     pillar::Params p;
     p.n_grains = n;
     p.bar_speedup = 1000;
+    p.skin_over_D = skin_D;
     pillar::World world(p, packing);
     const auto t_pre = std::chrono::steady_clock::now();
     world.advance(pillar::RunPlan::steps_for_strain(p, world.height0_m(), 0.02));

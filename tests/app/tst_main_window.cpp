@@ -1,0 +1,66 @@
+// The real window under Xvfb (QOpenGLWidget needs a display: design.md): it runs a few hundred
+// steps and draws them; the screenshot is not blank; a bad parameter is refused in the panel.
+#include <QSurfaceFormat>
+#include <QtTest>
+#include <set>
+
+#include "main_window.h"
+#include "parameter_panel.h"
+#include "plot_panel.h"
+
+class TstMainWindow : public QObject {
+  Q_OBJECT
+ private slots:
+  void runsAndDraws() {
+    pillar::Params p;
+    p.n_grains = 300;
+    p.bar_speedup = 100;
+    ui::MainWindow w(p);
+    w.resize(1200, 800);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.toggle_play();
+    QVERIFY(QTest::qWaitFor([&] { return w.viewport().current() && w.viewport().current()->step > 500; }, 90000));
+    w.toggle_play();
+    QVERIFY(QTest::qWaitFor([&] { return w.viewport().frames_drawn() > 2 && w.plots().sample_count() > 0; }, 30000));
+    const QImage shot = w.grab().toImage();
+    std::set<QRgb> colours;
+    for (int y = 0; y < shot.height(); y += 5)
+      for (int x = 0; x < shot.width(); x += 5) colours.insert(shot.pixel(x, y));
+    QVERIFY2(colours.size() > 50, qPrintable(QString("only %1 colours: blank?").arg(colours.size())));
+    const QImage view = w.viewport().grab_with_overlay();
+    QVERIFY(!view.isNull());
+    // The GL view itself has the viridis colours of the grains, not just the background.
+    int coloured = 0;
+    for (int y = 0; y < view.height(); y += 4)
+      for (int x = 0; x < view.width(); x += 4) {
+        const QColor c = view.pixelColor(x, y);
+        coloured += c.saturation() > 80;
+      }
+    QVERIFY2(coloured > 100, "the grains were not drawn");
+    QVERIFY(w.export_view(QDir::tempPath() + "/pillarlab_view_test.png", 1600, 1000));
+  }
+
+  void badInputIsRefusedInPlace() {
+    ui::MainWindow w(pillar::Params{});
+    ui::ParameterPanel& panel = w.parameters();
+    panel.set_text("mu-g", "7");
+    QString why;
+    QVERIFY(!panel.edited(&why));
+    QVERIFY2(why.contains("mu_g") && why.contains("allowed"), qPrintable(why));
+    QVERIFY(!panel.apply_enabled());
+    panel.set_text("mu-g", "0.1");
+    QVERIFY(panel.apply_enabled());
+  }
+};
+
+int main(int argc, char** argv) {
+  QSurfaceFormat f;
+  f.setVersion(3, 3);
+  f.setProfile(QSurfaceFormat::CoreProfile);
+  QSurfaceFormat::setDefaultFormat(f);
+  QApplication app(argc, argv);
+  TstMainWindow t;
+  return QTest::qExec(&t, argc, argv);
+}
+#include "tst_main_window.moc"

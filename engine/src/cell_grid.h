@@ -7,6 +7,22 @@
 
 namespace pillar {
 
+struct BoundingBox {
+  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
+};
+
+// The smallest box holding n points.
+inline BoundingBox bounding_box(const double* x, const double* y, int n) {
+  BoundingBox b;
+  for (int i = 0; i < n; ++i) {
+    b.xmin = std::min(b.xmin, x[i]);
+    b.xmax = std::max(b.xmax, x[i]);
+    b.ymin = std::min(b.ymin, y[i]);
+    b.ymax = std::max(b.ymax, y[i]);
+  }
+  return b;
+}
+
 struct CellGrid {
   double x0 = 0, y0 = 0, cell_x = 1, cell_y = 1;
   int nx = 1, ny = 1;

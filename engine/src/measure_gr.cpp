@@ -13,13 +13,8 @@ RadialDistribution radial_distribution(const std::vector<double>& x, const std::
   const int bins = std::max(1, int(std::round(r_max_D / bin_D)));
   const double r_max = r_max_D * d_large_m, bin = r_max / bins;
   const bool periodic = box_x > 0 && box_y > 0;
-  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
-  for (int i = 0; i < n; ++i) {
-    xmin = std::min(xmin, x[i]);
-    xmax = std::max(xmax, x[i]);
-    ymin = std::min(ymin, y[i]);
-    ymax = std::max(ymax, y[i]);
-  }
+  const BoundingBox box = bounding_box(x.data(), y.data(), n);
+  const double xmin = box.xmin, xmax = box.xmax, ymin = box.ymin, ymax = box.ymax;
   const double area = periodic ? box_x * box_y : (xmax - xmin) * (ymax - ymin);
   std::vector<char> central(n, 1);
   if (!periodic)

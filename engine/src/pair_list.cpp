@@ -8,16 +8,10 @@ namespace pillar {
 void PairList::rebuild(const std::vector<double>& x, const std::vector<double>& y,
                        const std::vector<double>& radius, double skin_m) {
   const int n = int(x.size());
-  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY, rmax = 0;
-  for (int i = 0; i < n; ++i) {
-    xmin = std::min(xmin, x[i]);
-    xmax = std::max(xmax, x[i]);
-    ymin = std::min(ymin, y[i]);
-    ymax = std::max(ymax, y[i]);
-    rmax = std::max(rmax, radius[i]);
-  }
+  const BoundingBox box = bounding_box(x.data(), y.data(), n);
+  const double rmax = n ? *std::max_element(radius.begin(), radius.end()) : 0.0;
   const double reach = 2 * rmax + skin_m;
-  grid_.build(x.data(), y.data(), n, xmin, xmax, ymin, ymax, reach, false);
+  grid_.build(x.data(), y.data(), n, box.xmin, box.xmax, box.ymin, box.ymax, reach, false);
 
   std::swap(pairs_, scratch_);  // scratch_ now holds the old list, sorted by (i, j)
   pairs_.clear();

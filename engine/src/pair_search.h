@@ -14,15 +14,9 @@ void for_each_pair_within(const std::vector<double>& x, const std::vector<double
                           Fn&& fn) {
   const int n = int(x.size());
   if (n < 2) return;
-  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
-  for (int i = 0; i < n; ++i) {
-    xmin = std::min(xmin, x[i]);
-    xmax = std::max(xmax, x[i]);
-    ymin = std::min(ymin, y[i]);
-    ymax = std::max(ymax, y[i]);
-  }
+  const BoundingBox box = bounding_box(x.data(), y.data(), n);
   CellGrid grid;
-  grid.build(x.data(), y.data(), n, xmin, xmax, ymin, ymax, cutoff, false);
+  grid.build(x.data(), y.data(), n, box.xmin, box.xmax, box.ymin, box.ymax, cutoff, false);
   const double c2 = cutoff * cutoff;
   for (int cy = 0; cy < grid.ny; ++cy)
     for (int cx = 0; cx < grid.nx; ++cx) {

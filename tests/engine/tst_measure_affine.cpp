@@ -8,6 +8,7 @@
 
 #include "pillar/measure.h"
 #include "pillar/random.h"
+#include "test_random.h"
 
 namespace {
 struct Points {
@@ -31,10 +32,6 @@ Points map(const Points& p, double a, double b, double c, double d, double tx, d
     q.y.push_back(c * p.x[i] + d * p.y[i] + ty);
   }
   return q;
-}
-double gaussian(pillar::Random& rng) {  // Box-Muller
-  const double u = 1 - rng.uniform(), v = rng.uniform();
-  return std::sqrt(-2 * std::log(u)) * std::cos(2 * M_PI * v);
 }
 }  // namespace
 
@@ -104,8 +101,8 @@ class TstMeasureAffine : public QObject {
     for (int trial = 0; trial < 5; ++trial) {
       Points b = a;
       for (size_t i = 0; i < b.x.size(); ++i) {
-        b.x[i] += s * gaussian(rng);
-        b.y[i] += s * gaussian(rng);
+        b.x[i] += s * scenes::gaussian(rng);
+        b.y[i] += s * scenes::gaussian(rng);
       }
       const auto fit = pillar::measure::affine_fit(a.x, a.y, b.x, b.y, 1.25, 1.0);
       for (size_t i = 0; i < a.x.size(); ++i) {

@@ -5,13 +5,8 @@
 
 #include "pillar/measure.h"
 #include "pillar/random.h"
+#include "test_random.h"
 
-namespace {
-double gaussian(pillar::Random& rng) {
-  const double u = 1 - rng.uniform(), v = rng.uniform();
-  return std::sqrt(-2 * std::log(u)) * std::cos(2 * M_PI * v);
-}
-}  // namespace
 
 class TstMeasureStats : public QObject {
   Q_OBJECT
@@ -67,7 +62,7 @@ class TstMeasureStats : public QObject {
     std::vector<double> eta, d2;
     for (int i = 0; i < 20000; ++i) {
       const double e = std::pow(10.0, -4 + 4 * rng.uniform());  // 1e-4 .. 1
-      const double noise = std::exp(0.5 * gaussian(rng) - 0.125);  // lognormal, mean 1
+      const double noise = std::exp(0.5 * scenes::gaussian(rng) - 0.125);  // lognormal, mean 1
       eta.push_back(e);
       d2.push_back(pillar::measure::crossover_model(e, theta, eta_c) * noise);
     }

@@ -51,6 +51,7 @@ add_executable(pillarlab-cli
   cli/export_command.cpp
   cli/report_command.cpp
   cli/render_command.cpp
+  cli/run_movie.cpp
 )
 target_include_directories(pillarlab-cli PRIVATE cli)
 target_link_libraries(pillarlab-cli PRIVATE pillar_engine pillar_report pillar_render)
@@ -65,7 +66,9 @@ add_library(pillar_gui STATIC
   ui/parameter_panel.cpp
   ui/inspector_panel.cpp
   ui/main_window.cpp
+  ${PROJECT_SOURCE_DIR}/resources/resources.qrc
 )
+set_target_properties(pillar_gui PROPERTIES AUTORCC ON)
 target_include_directories(pillar_gui PUBLIC sim ui)
 target_link_libraries(pillar_gui PUBLIC pillar_render Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets)
 add_executable(pillarlab main.cpp)

@@ -14,6 +14,7 @@ add_library(pillar_engine STATIC
   src/trajectory_writer.cpp
   src/trajectory_reader.cpp
   src/packing_file.cpp
+  src/preset.cpp
   src/analysis_file.cpp
   src/export_lammps.cpp
   src/export_h5md3d.cpp

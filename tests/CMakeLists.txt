@@ -29,6 +29,8 @@ pillar_add_test(tst_measure_affine fast)
 pillar_add_test(tst_measure_stats fast)
 pillar_add_test(tst_measure_profiles fast)
 pillar_add_test(tst_analysis_cli fast)
+pillar_add_test(tst_presets fast)
+target_compile_definitions(tst_presets PRIVATE PILLAR_PRESET_DIR="${PROJECT_SOURCE_DIR}/resources/presets")
 pillar_add_test(tst_packing_large slow)
 pillar_add_test(tst_crash_safety slow)
 target_link_libraries(tst_trajectory PRIVATE hdf5::hdf5)  # writes foreign and damaged files

@@ -2,6 +2,7 @@
 // the stress-strain table, with a progress bar. SIGINT/SIGTERM/SIGHUP stop between steps: the
 // current state is written as a last frame, so the file stays complete and resumable.
 #include <csignal>
+#include <fstream>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -12,11 +13,13 @@
 #include "progress_bar.h"
 #include "pillar/errors.h"
 #include "pillar/packing.h"
+#include "pillar/preset.h"
 #include "pillar/run_plan.h"
 #include "pillar/trajectory.h"
 #include "pillar/units.h"
 #include "pillar/world.h"
 #include "stress_table.h"
+#include "run_movie.h"
 
 namespace cli {
 
@@ -57,7 +60,7 @@ pillar::Packing make_packing(const pillar::Params& p, bool quiet) {
 
 // Steps the world to plan.end_step, writing frames and samples when due. Returns the exit code.
 int drive(pillar::World& world, pillar::TrajectoryWriter& out, StressTable& table,
-          const pillar::RunPlan& plan, double target_strain, bool quiet) {
+          const pillar::RunPlan& plan, double target_strain, bool quiet, RunMovie* movie = nullptr) {
   install_signal_handlers();
   ProgressBar bar("compressing", !quiet);
   const std::int64_t first = world.step_count();
@@ -80,6 +83,7 @@ int drive(pillar::World& world, pillar::TrajectoryWriter& out, StressTable& tabl
       if (plan.frame_due(s)) {
         world.check_health();  // never write a broken state
         out.write_frame(world);
+        if (movie) movie->add(world);
       }
     }
   } catch (const pillar::BlowUpError& e) {
@@ -128,9 +132,13 @@ trajectory (H5MD layout) and a stress-strain table (CSV).
   --csv <file.csv>        stress-strain table (default: the trajectory's name with .csv)
   --packing <file.h5>     start from this packing (from 'pillarlab-cli pack', or a trajectory's
                           first frame) instead of generating one from N and the seed
+  --preset <file>         start from a preset (resources/presets/); other options override it
   --strain <e>            target strain epsilon = bar travel / H0 (default 0.05)
   --every <e>             strain between frames (default 0.001)
   --samples-per-frame <k> stress-strain samples per frame interval (default 10)
+  --movie <file.mp4>      also render an H.264 movie while simulating, one picture per frame
+  --field <name>          the movie's colouring: species, v (default), fn, ft, friction
+  --fps <n>               the movie's frame rate (default 25)
   --quiet                 no progress bar or summary
   --help                  this text
 
@@ -158,8 +166,15 @@ int run_command(const std::vector<std::string>& words) {
     std::cout << kRunHelp << param_help();
     return 0;
   }
-  args.check_known({"out", "csv", "packing", "strain", "every", "samples-per-frame"}, true);
+  args.check_known({"out", "csv", "packing", "strain", "every", "samples-per-frame", "movie", "field", "fps", "preset"}, true);
   pillar::Params params;
+  if (auto file = args.get("preset")) {  // a preset first; options given as well override it
+    std::ifstream in(*file);
+    if (!in) throw pillar::FileError("cannot read preset '" + *file + "'");
+    std::stringstream text;
+    text << in.rdbuf();
+    params = pillar::parse_preset(text.str()).params;
+  }
   args.apply_params(params);
   const bool quiet = args.flag("quiet");
   const std::string out_path = args.get("out").value_or("run.h5");
@@ -191,15 +206,19 @@ int run_command(const std::vector<std::string>& words) {
   out.set_setting("sample_interval_steps", plan.sample_interval);
   out.set_setting("stress_table", csv_path);
   StressTable table(csv_path, params);
+  std::unique_ptr<RunMovie> movie;
+  if (auto path = args.get("movie"))
+    movie = std::make_unique<RunMovie>(*path, args.get("field").value_or("v"), int(args.number("fps", 25)));
   const pillar::Observables o = world.observe();
   out.write_sample(o);
   table.add(o);
   out.write_frame(world);
+  if (movie) movie->add(world);
   if (!quiet)
     std::cerr << "compressing to strain " << strain << ": " << plan.end_step << " steps of "
               << params.dt_s << " s, bar speed " << params.bar_velocity_m_per_s() << " m/s (S = "
               << params.bar_speedup << ")\n";
-  return drive(world, out, table, plan, strain, quiet);
+  return drive(world, out, table, plan, strain, quiet, movie.get());
 }
 
 int resume_command(const std::vector<std::string>& words) {

@@ -4,6 +4,7 @@
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDir>
 #include <QDockWidget>
 #include <QFileDialog>
 #include <QInputDialog>
@@ -18,12 +19,18 @@
 #include <cmath>
 
 #include "inspector_panel.h"
+#include "pillar/errors.h"
+#include "pillar/preset.h"
 #include "parameter_panel.h"
 #include "plot_panel.h"
+
+// The presets are compiled into this static library: register them once (outside any namespace).
+static void init_resources() { Q_INIT_RESOURCE(resources); }
 
 namespace ui {
 
 MainWindow::MainWindow(const pillar::Params& initial, QWidget* parent) : QMainWindow(parent) {
+  init_resources();
   setWindowTitle("PillarLab");
   resize(1280, 800);
   worker_ = new sim::SimWorker(this);
@@ -167,6 +174,23 @@ void MainWindow::build_menus() {
   sim_menu->addAction(play_);
   sim_menu->addAction("Step 100", this, &MainWindow::step_once);
   sim_menu->addAction("Reset", this, &MainWindow::reset_run);
+  // Presets for class, embedded from resources/presets/: load into the panel and restart.
+  QMenu* presets = menuBar()->addMenu("&Presets");
+  const QDir dir(":/presets");
+  for (const QString& file : dir.entryList({"*.preset"}, QDir::Files, QDir::Name)) {
+    QFile f(dir.filePath(file));
+    if (!f.open(QIODevice::ReadOnly)) continue;
+    try {
+      const pillar::Preset preset = pillar::parse_preset(f.readAll().toStdString());
+      presets->addAction(QString::fromStdString(preset.name), this, [this, preset] {
+        parameters_->load(preset.params);
+        worker_->post(sim::SetParams{preset.params});
+        statusBar()->showMessage("preset: " + QString::fromStdString(preset.name), 5000);
+      });
+    } catch (const pillar::ParamError& e) {
+      presets->addAction(file + ": " + e.what())->setEnabled(false);
+    }
+  }
   QMenu* view = menuBar()->addMenu("&View");
   view->addAction("Fit view", viewport_, &ViewportWidget::fit_view);
   presentation_ = view->addAction("Presentation mode");

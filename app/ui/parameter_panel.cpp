@@ -76,6 +76,13 @@ void ParameterPanel::show_params(const pillar::Params& p) {
   revalidate();
 }
 
+void ParameterPanel::load(const pillar::Params& p) {
+  for (const pillar::ParamInfo& info : pillar::param_table())
+    fields_[info.key]->setText(QString::number(info.get(p), 'g', info.integer ? 17 : 8));
+  lever_->setCurrentIndex(p.lever_arm == pillar::LeverArm::Radius ? 1 : 0);
+  revalidate();
+}
+
 void ParameterPanel::set_text(const QString& key, const QString& text) {
   auto it = fields_.find(key.toStdString());
   if (it != fields_.end()) it->second->setText(text);

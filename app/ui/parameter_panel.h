@@ -19,6 +19,7 @@ class ParameterPanel : public QWidget {
  public:
   explicit ParameterPanel(QWidget* parent = nullptr);
   void show_params(const pillar::Params& p);  // the current run's values
+  void load(const pillar::Params& p);         // into the fields only (a preset), not yet applied
   // The edited parameters if valid; otherwise nullopt and the reason on the panel.
   std::optional<pillar::Params> edited(QString* why = nullptr) const;
   void set_text(const QString& key, const QString& text);  // for tests and presets

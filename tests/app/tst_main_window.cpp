@@ -1,5 +1,6 @@
 // The real window under Xvfb (QOpenGLWidget needs a display: design.md): it runs a few hundred
 // steps and draws them; the screenshot is not blank; a bad parameter is refused in the panel.
+#include <QMenuBar>
 #include <QSurfaceFormat>
 #include <QtTest>
 #include <set>
@@ -39,6 +40,17 @@ class TstMainWindow : public QObject {
       }
     QVERIFY2(coloured > 100, "the grains were not drawn");
     QVERIFY(w.export_view(QDir::tempPath() + "/pillarlab_view_test.png", 1600, 1000));
+  }
+
+  void presetsAreOffered() {
+    ui::MainWindow w(pillar::Params{});
+    QMenu* presets = nullptr;
+    for (QAction* a : w.menuBar()->actions())
+      if (a->text().contains("Presets")) presets = a->menu();
+    QVERIFY(presets);
+    int enabled = 0;
+    for (QAction* a : presets->actions()) enabled += a->isEnabled();
+    QCOMPARE(enabled, 5);
   }
 
   void badInputIsRefusedInPlace() {

@@ -4,6 +4,7 @@
 #include <deque>
 #include <mutex>
 #include <optional>
+#include <string>
 #include <variant>
 
 #include "pillar/params.h"
@@ -25,7 +26,16 @@ struct SetField {
 struct SetInspector {
   bool wanted = false;  // the inspector needs positions one interval earlier
 };
-using Command = std::variant<SetParams, Reset, StepOnce, SetField, SetInspector>;
+struct ShowFrame {
+  int index = -1;  // a recorded frame of the timeline; -1: the live run
+};
+struct SaveRun {
+  std::string path;  // writes the timeline as an HDF5 trajectory (resumable with the CLI)
+};
+struct OpenTrajectory {
+  std::string path;  // plays a saved trajectory back instead of simulating
+};
+using Command = std::variant<SetParams, Reset, StepOnce, SetField, SetInspector, ShowFrame, SaveRun, OpenTrajectory>;
 
 class CommandQueue {
  public:

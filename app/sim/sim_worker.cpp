@@ -5,6 +5,7 @@
 
 #include "pillar/errors.h"
 #include "pillar/measure.h"
+#include "pillar/trajectory.h"
 #include "pillar/units.h"
 
 namespace sim {
@@ -57,12 +58,109 @@ void SimWorker::start_run(const pillar::Params& p) {
   ring_bar_force_.clear();
   pending_.clear();
   remember_positions();
+  playback_ = false;
+  shown_ = -1;
+  timeline_.clear();
+  timeline_spacing_ = interval_steps_;
+  // Memory budget of about 400 MB for the timeline: ~200 B per grain and frame.
+  timeline_cap_ = std::clamp<size_t>(size_t(4e8 / (200.0 * p.n_grains)), 20, 300);
+  record_frame();
   emit run_reset(world_->width0_m() / p.diameter_large_m, world_->height0_m() / p.diameter_large_m);
   for (const std::string& w : pillar::warnings(p)) emit message(QString::fromStdString("warning: " + w));
 }
 
+void SimWorker::record_frame() {
+  timeline_.push_back(world_->state());
+  if (timeline_.size() > timeline_cap_) {  // keep frames at multiples of twice the spacing
+    std::vector<pillar::WorldState> kept;
+    for (size_t k = 0; k < timeline_.size(); k += 2) kept.push_back(std::move(timeline_[k]));
+    timeline_ = std::move(kept);
+    timeline_spacing_ *= 2;
+  }
+  emit_timeline();
+}
+
+void SimWorker::emit_timeline() {
+  QVector<double> strains;
+  for (const auto& st : timeline_) strains.push_back(pillar::measure::bar_top_y_m(st) < st.bar_top_y0_m
+                                                         ? (st.bar_top_y0_m - pillar::measure::bar_top_y_m(st)) / st.height0_m
+                                                         : 0.0);
+  emit timeline_changed(strains);
+}
+
+void SimWorker::save(const std::string& path) {
+  if (timeline_.empty()) {
+    emit saved(QString::fromStdString(path), "nothing recorded yet");
+    return;
+  }
+  try {
+    pillar::World first(timeline_.front());
+    pillar::TrajectoryWriter out(path, first);
+    out.set_setting("frame_interval_steps", timeline_spacing_);
+    out.set_setting("sample_interval_steps", timeline_spacing_);
+    for (const auto& st : timeline_) {
+      pillar::World w(st);
+      out.write_sample(w.observe());
+      out.write_frame(st);
+    }
+    emit saved(QString::fromStdString(path), "");
+  } catch (const std::exception& e) {
+    emit saved(QString::fromStdString(path), e.what());
+  }
+}
+
+void SimWorker::open(const std::string& path) {
+  pillar::TrajectoryReader in(path);  // throws FileError with the reason; the live run stays
+  if (in.frame_count() == 0) throw pillar::FileError("'" + path + "' has no complete frame");
+  const auto steps = in.frame_steps();
+  const std::int64_t spacing = in.setting_int("frame_interval_steps", steps.size() > 1 ? steps[1] - steps[0] : 1);
+  const size_t budget = std::clamp<size_t>(size_t(4e8 / (200.0 * in.grain_count())), 20, 2000);
+  const size_t stride = std::max<size_t>(1, (steps.size() + budget - 1) / budget);
+  std::vector<pillar::WorldState> frames;
+  for (size_t k = 0; k < steps.size(); k += stride) frames.push_back(in.state(std::int64_t(k)));
+  world_ = std::make_unique<pillar::World>(frames.back());
+  packing_ = pillar::Packing{};
+  packing_.n = int(frames.front().x_m.size());
+  packing_.seed = frames.front().params.seed;
+  packing_.species = frames.front().species;
+  {
+    std::lock_guard<std::mutex> lock(params_mutex_);
+    params_ = world_->params();
+  }
+  timeline_ = std::move(frames);
+  timeline_spacing_ = spacing * std::int64_t(stride);
+  playback_ = true;
+  playing_ = false;
+  shown_ = 0;
+  emit run_reset(world_->width0_m() / params_.diameter_large_m, world_->height0_m() / params_.diameter_large_m);
+  const pillar::StudyUnits units(params_);
+  QVector<Sample> samples;
+  for (const auto& o : in.samples())
+    samples.push_back({o.strain, o.stress_N_per_m / units.stress_N_per_m, o.bar_force_N / units.force_N, NAN});
+  emit samples_ready(samples);
+  emit_timeline();
+  emit shown_frame_changed(shown_);
+  emit message("opened '" + QString::fromStdString(path) + "': " + QString::number(timeline_.size()) + " frames");
+}
+
 void SimWorker::apply(Command& c) {
   try {
+    if (auto* show = std::get_if<ShowFrame>(&c)) {
+      shown_ = (show->index >= 0 && show->index < int(timeline_.size())) ? show->index : (playback_ ? shown_ : -1);
+      emit shown_frame_changed(shown_);
+      ++applied_;
+      return;
+    }
+    if (auto* save_cmd = std::get_if<SaveRun>(&c)) {
+      save(save_cmd->path);
+      ++applied_;
+      return;
+    }
+    if (auto* open_cmd = std::get_if<OpenTrajectory>(&c)) {
+      open(open_cmd->path);
+      ++applied_;
+      return;
+    }
     if (auto* s = std::get_if<SetParams>(&c)) start_run(s->params);
     else if (std::holds_alternative<Reset>(c)) start_run(params());
     else if (auto* st = std::get_if<StepOnce>(&c)) {
@@ -109,7 +207,53 @@ const std::vector<double>* SimWorker::positions_before() const {
   return &ring_x_.front();
 }
 
+void SimWorker::publish_recorded(int k) {
+  Snapshot& s = snapshots_.back();
+  const pillar::WorldState& st = timeline_[k];
+  const pillar::Params& p = st.params;
+  const pillar::StudyUnits units(p);
+  pillar::World w(st);  // observe() needs a World; cheap next to drawing
+  const pillar::Observables o = w.observe();
+  s.sequence = ++sequence_;
+  s.step = st.step;
+  s.time_s = o.time_s;
+  s.strain = o.strain;
+  s.stress_mgmu_per_D = o.stress_N_per_m / units.stress_N_per_m;
+  s.bar_force_mgmu = o.bar_force_N / units.force_N;
+  s.field = field_;
+  s.running = playing_;
+  s.steps_per_second = 0;
+  const bool interval_field = render::field_needs_interval(field_) || field_ == render::Field::Speed;
+  const pillar::WorldState* earlier = k > 0 ? &timeline_[k - 1] : nullptr;
+  if (interval_field && earlier) {
+    s.scene = render::build_scene(*earlier, &st, field_, chains_);
+    const double D = p.diameter_large_m;
+    for (size_t i = 0; i < st.x_m.size(); ++i) {
+      s.scene.xy[2 * i] = float(st.x_m[i] / D);
+      s.scene.xy[2 * i + 1] = float(st.y_m[i] / D);
+    }
+  } else {
+    s.scene = render::build_scene(st, nullptr, field_, chains_);
+  }
+  s.interval_R_over_vc = double(timeline_spacing_) * p.dt_s / pillar::measure::interval_s(p, 1.0);
+  s.xy_before.clear();
+  if (inspector_ && earlier) {
+    const double D = p.diameter_large_m;
+    s.xy_before.resize(2 * earlier->x_m.size());
+    for (size_t i = 0; i < earlier->x_m.size(); ++i) {
+      s.xy_before[2 * i] = float(earlier->x_m[i] / D);
+      s.xy_before[2 * i + 1] = float(earlier->y_m[i] / D);
+    }
+  }
+  snapshots_.publish();
+  emit snapshot_published();
+}
+
 void SimWorker::publish() {
+  if (shown_ >= 0 && shown_ < int(timeline_.size())) {
+    publish_recorded(shown_);
+    return;
+  }
   Snapshot& s = snapshots_.back();
   const pillar::Params& p = world_->params();
   const double D = p.diameter_large_m;
@@ -169,19 +313,33 @@ void SimWorker::run() {
       apply(*c);
       dirty = true;
     }
-    if (world_ && playing_) {
+    if (world_ && playing_ && (playback_ || shown_ >= 0)) {
+      // Playing back the timeline: one recorded frame every 40 ms; a live run resumes live.
+      if (!playback_) {
+        shown_ = -1;
+        emit shown_frame_changed(-1);
+      } else {
+        if (shown_ + 1 < int(timeline_.size())) ++shown_;
+        else playing_ = false;
+        emit shown_frame_changed(shown_);
+        QThread::msleep(40);
+      }
+      dirty = true;
+    } else if (world_ && playing_) {
       const auto t0 = Clock::now();
       try {
         // Stop exactly at the next ring entry, so that intervals are whole.
         const std::int64_t ring_every = std::max<std::int64_t>(1, interval_steps_ / (kRingSlots - 1));
         const std::int64_t to_ring = ring_every - world_->step_count() % ring_every;
-        const std::int64_t n = std::min(slice, to_ring);
+        const std::int64_t to_frame = timeline_spacing_ - world_->step_count() % timeline_spacing_;
+        const std::int64_t n = std::min({slice, to_ring, to_frame});
         world_->advance(n);
         const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
         steps_per_second_ = seconds > 0 ? 0.9 * steps_per_second_ + 0.1 * (n / seconds) : steps_per_second_;
         // Slices of about 10 ms keep commands responsive at any N.
         if (seconds < 0.005) slice = std::min<std::int64_t>(slice * 2, 1 << 20);
         else if (seconds > 0.02) slice = std::max<std::int64_t>(slice / 2, 1);
+        if (world_->step_count() % timeline_spacing_ == 0) record_frame();
         if (world_->step_count() % ring_every == 0) {
           remember_positions();
           const pillar::Params& p = world_->params();

@@ -41,6 +41,9 @@ class SimWorker : public QThread {
   void packing_progress(double fraction, QString status);
   void message(QString text);                          // errors and warnings, for the status bar
   void snapshot_published();                           // coalesced by the GUI
+  void timeline_changed(QVector<double> strains);      // recorded frames (their strains)
+  void shown_frame_changed(int index);                 // -1: live
+  void saved(QString path, QString error);             // error empty on success
 
  protected:
   void run() override;
@@ -49,6 +52,11 @@ class SimWorker : public QThread {
   void apply(Command& c);
   void start_run(const pillar::Params& p);
   void publish();
+  void publish_recorded(int index);
+  void record_frame();
+  void emit_timeline();
+  void save(const std::string& path);
+  void open(const std::string& path);
   void remember_positions();
   const std::vector<double>* positions_before() const;
 
@@ -70,6 +78,13 @@ class SimWorker : public QThread {
   std::uint64_t sequence_ = 0;
   QVector<Sample> pending_;
   double steps_per_second_ = 0;
+  // The timeline: full states every timeline_spacing_ steps (at least the interval), thinned by
+  // dropping every other frame when it would pass the memory budget.
+  std::vector<pillar::WorldState> timeline_;
+  std::int64_t timeline_spacing_ = 1;
+  size_t timeline_cap_ = 300;
+  int shown_ = -1;         // recorded frame on screen, -1: live
+  bool playback_ = false;  // an opened trajectory: no stepping, play walks the timeline
 };
 
 }  // namespace sim

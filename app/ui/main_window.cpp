@@ -12,6 +12,9 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QProgressBar>
+#include <QPushButton>
+#include <QSlider>
+#include <QVBoxLayout>
 #include <QStatusBar>
 #include <QTabWidget>
 #include <QTimer>
@@ -35,7 +38,24 @@ MainWindow::MainWindow(const pillar::Params& initial, QWidget* parent) : QMainWi
   resize(1280, 800);
   worker_ = new sim::SimWorker(this);
   viewport_ = new ViewportWidget(worker_->snapshots(), this);
-  setCentralWidget(viewport_);
+  // The view with the timeline under it: scrub through the recorded frames, or go live.
+  auto* centre = new QWidget;
+  auto* column = new QVBoxLayout(centre);
+  column->setContentsMargins(0, 0, 0, 0);
+  column->addWidget(viewport_, 1);
+  auto* row = new QHBoxLayout;
+  timeline_ = new QSlider(Qt::Horizontal);
+  timeline_->setToolTip("Recorded frames of this run: drag to look back, or click the stress-strain curve");
+  timeline_label_ = new QLabel("live");
+  timeline_label_->setMinimumWidth(140);
+  live_ = new QPushButton("Live");
+  live_->setToolTip("Back to the running simulation");
+  row->addWidget(new QLabel(" timeline"));
+  row->addWidget(timeline_, 1);
+  row->addWidget(timeline_label_);
+  row->addWidget(live_);
+  column->addLayout(row);
+  setCentralWidget(centre);
   plots_ = new PlotPanel;
   parameters_ = new ParameterPanel;
   inspector_ = new InspectorPanel;
@@ -83,6 +103,41 @@ MainWindow::MainWindow(const pillar::Params& initial, QWidget* parent) : QMainWi
     });
   });
   connect(viewport_, &ViewportWidget::frame_shown, this, &MainWindow::update_status);
+  connect(timeline_, &QSlider::valueChanged, this, [this](int v) {
+    if (timeline_->isSliderDown() || timeline_->hasFocus()) show_frame(v);
+  });
+  connect(timeline_, &QSlider::sliderMoved, this, [this](int v) { show_frame(v); });
+  connect(live_, &QPushButton::clicked, this, [this] { show_frame(-1); });
+  connect(worker_, &sim::SimWorker::timeline_changed, this, [this](const QVector<double>& strains) {
+    timeline_strains_ = strains;
+    const QSignalBlocker block(timeline_);
+    timeline_->setRange(0, std::max(0, int(strains.size()) - 1));
+    if (timeline_label_->text() == "live") timeline_->setValue(timeline_->maximum());
+  });
+  connect(worker_, &sim::SimWorker::shown_frame_changed, this, [this](int k) {
+    const QSignalBlocker block(timeline_);
+    if (k < 0) {
+      timeline_label_->setText("live");
+      timeline_->setValue(timeline_->maximum());
+    } else {
+      timeline_->setValue(k);
+      timeline_label_->setText(k < timeline_strains_.size() ? QString("frame %1, strain %2").arg(k).arg(timeline_strains_[k], 0, 'f', 4)
+                                                            : QString("frame %1").arg(k));
+    }
+  });
+  connect(plots_, &PlotPanel::strain_clicked, this, [this](double strain) {
+    int best = -1;
+    for (int k = 0; k < timeline_strains_.size(); ++k)
+      if (best < 0 || std::abs(timeline_strains_[k] - strain) < std::abs(timeline_strains_[best] - strain)) best = k;
+    if (best >= 0) {
+      play_->setChecked(false);
+      show_frame(best);
+    }
+  });
+  connect(worker_, &sim::SimWorker::saved, this, [this](const QString& path, const QString& error) {
+    if (error.isEmpty()) statusBar()->showMessage("saved the run to " + path, 10000);
+    else QMessageBox::warning(this, "Save run", "Could not save " + path + ":\n" + error);
+  });
   connect(viewport_, &ViewportWidget::grain_selected, this, [this, tabs](int i) {
     worker_->post(sim::SetInspector{i >= 0});
     if (i >= 0) tabs->setCurrentWidget(inspector_);
@@ -154,6 +209,15 @@ void MainWindow::build_toolbar() {
 
 void MainWindow::build_menus() {
   QMenu* file = menuBar()->addMenu("&File");
+  file->addAction("Open trajectory...", QKeySequence::Open, this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, "Open trajectory", QString(), "PillarLab trajectory (*.h5)");
+    if (!path.isEmpty()) worker_->post(sim::OpenTrajectory{path.toStdString()});
+  });
+  file->addAction("Save run as trajectory...", QKeySequence::Save, this, [this] {
+    const QString path = QFileDialog::getSaveFileName(this, "Save run", "run.h5", "PillarLab trajectory (*.h5)");
+    if (!path.isEmpty()) worker_->post(sim::SaveRun{path.toStdString()});
+  });
+  file->addSeparator();
   file->addAction("Export view as PNG...", this, [this] {
     const QString path = QFileDialog::getSaveFileName(this, "Export view", "pillar.png", "PNG (*.png)");
     if (path.isEmpty()) return;
@@ -212,6 +276,8 @@ void MainWindow::build_menus() {
 }
 
 void MainWindow::set_field(render::Field f) { field_box_->setCurrentIndex(int(f)); }
+
+void MainWindow::show_frame(int index) { worker_->post(sim::ShowFrame{index}); }
 
 void MainWindow::send_field() {
   worker_->post(sim::SetField{render::Field(field_box_->currentIndex()), chains_box_->isChecked()});

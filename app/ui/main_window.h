@@ -11,6 +11,8 @@ class QComboBox;
 class QCheckBox;
 class QLabel;
 class QProgressBar;
+class QSlider;
+class QPushButton;
 
 namespace ui {
 
@@ -29,6 +31,8 @@ class MainWindow : public QMainWindow {
   ParameterPanel& parameters() { return *parameters_; }
   void set_field(render::Field f);
   bool export_view(const QString& path, int width, int height);  // PNG with colour and scale bar
+  int timeline_frames() const { return int(timeline_strains_.size()); }
+  void show_frame(int index);  // -1: live
 
  public slots:
   void toggle_play();
@@ -51,6 +55,10 @@ class MainWindow : public QMainWindow {
   QCheckBox *log_box_, *chains_box_;
   QLabel* status_;
   QProgressBar* progress_;
+  QSlider* timeline_;
+  QLabel* timeline_label_;
+  QPushButton* live_;
+  QVector<double> timeline_strains_;
   bool repaint_pending_ = false;
 };
 

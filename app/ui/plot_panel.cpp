@@ -32,6 +32,10 @@ PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent) {
   current_->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, QColor(213, 94, 0), 9));
   force_graph_ = force_->addGraph();
   force_graph_->setPen(QPen(QColor(0, 158, 115), 1.5));
+  connect(stress_, &QCustomPlot::mousePress, this, [this](QMouseEvent* e) {
+    if (e->button() == Qt::LeftButton && e->modifiers() == Qt::NoModifier)
+      emit strain_clicked(stress_->xAxis->pixelToCoord(e->position().x()));
+  });
   kappa_graph_ = kappa_->addGraph();
   kappa_graph_->setPen(QPen(QColor(204, 121, 167), 1.5));
 }

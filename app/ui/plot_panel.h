@@ -20,6 +20,9 @@ class PlotPanel : public QWidget {
   // Writes the three plots as <base>_stress.<ext> etc.; ext png, pdf or svg-less (png/pdf).
   bool save(const QString& base, const QString& ext);
 
+ signals:
+  void strain_clicked(double strain);  // a click on the stress-strain plot: jump there
+
  private:
   QCustomPlot *stress_, *force_, *kappa_;
   QCPGraph *stress_graph_, *current_, *force_graph_, *kappa_graph_;

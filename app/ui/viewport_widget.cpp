@@ -190,11 +190,13 @@ void ViewportWidget::paint_inspector(QPainter& p) {
   const LocalFit fit = local_affine_fit(*s, selected_);
   p.setRenderHint(QPainter::Antialiasing, true);
   p.setBrush(Qt::NoBrush);
-  p.setPen(QPen(QColor(255, 255, 255), 2));
-  for (int j : fit.neighbours) {
-    const QPointF c = to_pixel(s->scene.xy[2 * j], s->scene.xy[2 * j + 1]);
-    const double r = s->scene.radius[j] * camera_.px_per_D;
-    p.drawEllipse(c, r, r);
+  for (const QPen& pen : {QPen(QColor(0, 0, 0), 3.5), QPen(QColor(255, 255, 255), 1.5)}) {  // visible on any colour
+    p.setPen(pen);
+    for (int j : fit.neighbours) {
+      const QPointF c = to_pixel(s->scene.xy[2 * j], s->scene.xy[2 * j + 1]);
+      const double r = s->scene.radius[j] * camera_.px_per_D;
+      p.drawEllipse(c, r, r);
+    }
   }
   const double xi = s->scene.xy[2 * selected_], yi = s->scene.xy[2 * selected_ + 1];
   const QPointF ci = to_pixel(xi, yi);

@@ -181,9 +181,10 @@ TrajectoryWriter::~TrajectoryWriter() = default;
 std::int64_t TrajectoryWriter::frame_count() const { return impl_->frames; }
 const std::string& TrajectoryWriter::path() const { return impl_->path; }
 
-void TrajectoryWriter::write_frame(const World& world) {
+void TrajectoryWriter::write_frame(const World& world) { write_frame(world.state()); }
+
+void TrajectoryWriter::write_frame(const WorldState& s) {
   Impl& w = *impl_;
-  const WorldState s = world.state();
   const int n = int(s.x_m.size());
   std::vector<double> pair2(2 * size_t(n));
   auto interleave = [&](const std::vector<double>& a, const std::vector<double>& b) {
@@ -195,7 +196,7 @@ void TrajectoryWriter::write_frame(const World& world) {
   };
   // Order matters for crash safety: everything else first, the completion marker last.
   const std::int64_t step = s.step;
-  const double time = world.time_s();
+  const double time = double(s.step) * s.params.dt_s;
   h5::append_rows(w.frame_step.get(), H5T_NATIVE_INT64, &step, 1);
   h5::append_rows(w.frame_time.get(), H5T_NATIVE_DOUBLE, &time, 1);
   h5::append_rows(w.elements[0].get(), H5T_NATIVE_DOUBLE, interleave(s.x_m, s.y_m), 1);

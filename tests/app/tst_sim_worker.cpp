@@ -4,6 +4,7 @@
 #include <QSignalSpy>
 #include <QtTest>
 
+#include "pillar/trajectory.h"
 #include "sim_worker.h"
 
 namespace {
@@ -23,11 +24,11 @@ pillar::Params small() {
   p.bar_speedup = 100;
   return p;
 }
-// The newest snapshot's step (the GUI side of the hand-off).
+// The newest snapshot's step (the GUI side of the hand-off); -1 before the first one.
 std::int64_t latest_step(sim::SimWorker& w) {
-  static std::int64_t last = -1;
-  if (w.snapshots().take()) last = w.snapshots().front().step;
-  return last;
+  w.snapshots().take();
+  const sim::Snapshot& s = w.snapshots().front();
+  return s.sequence == 0 ? -1 : s.step;
 }
 }  // namespace
 
@@ -79,6 +80,56 @@ class TstSimWorker : public QObject {
     QCOMPARE(latest_step(w), paused);  // paused means paused
     w.post(sim::Reset{});
     QVERIFY(wait_for([&] { return latest_step(w) == 0; }));
+  }
+
+  void timelineShowSaveOpen() {
+    sim::SimWorker w;
+    QSignalSpy timeline(&w, &sim::SimWorker::timeline_changed);
+    QSignalSpy saved(&w, &sim::SimWorker::saved);
+    w.start();
+    w.post(sim::SetParams{small()});
+    w.set_playing(true);
+    QVERIFY(wait_for([&] { return !timeline.isEmpty() && timeline.last().at(0).value<QVector<double>>().size() >= 4; }));
+    w.set_playing(false);
+    const QVector<double> strains = timeline.last().at(0).value<QVector<double>>();
+    QVERIFY(strains[1] > strains[0]);
+    // Show a recorded frame: the snapshot is that frame, not the live one.
+    w.post(sim::ShowFrame{1});
+    QVERIFY(wait_for([&] {
+      latest_step(w);
+      return w.snapshots().front().sequence > 0 && std::abs(w.snapshots().front().strain - strains[1]) < 1e-9;
+    }));
+    // Save: a trajectory that opens, with every recorded frame, and that can be continued.
+    const QString path = QDir::tempPath() + "/pillarlab_timeline_test.h5";
+    w.post(sim::SaveRun{path.toStdString()});
+    QVERIFY(wait_for([&] { return !saved.isEmpty(); }));
+    QVERIFY2(saved.last().at(1).toString().isEmpty(), qPrintable(saved.last().at(1).toString()));
+    pillar::TrajectoryReader in(path.toStdString());
+    QVERIFY(in.frame_count() >= strains.size());
+    pillar::World resumed(in.state(in.frame_count() - 1));
+    resumed.advance(100);
+    // Open it again: playback, no stepping.
+    QSignalSpy shown(&w, &sim::SimWorker::shown_frame_changed);
+    w.post(sim::OpenTrajectory{path.toStdString()});
+    QVERIFY(wait_for([&] { return !shown.isEmpty() && shown.last().at(0).toInt() == 0; }));
+    w.set_playing(true);
+    QVERIFY(wait_for([&] { return shown.last().at(0).toInt() >= 2; }));
+  }
+
+  void openingAForeignFileKeepsTheRun() {
+    sim::SimWorker w;
+    QSignalSpy messages(&w, &sim::SimWorker::message);
+    w.start();
+    w.post(sim::SetParams{small()});
+    w.post(sim::OpenTrajectory{"/nonexistent/file.h5"});
+    QVERIFY(wait_for([&] { return w.commands_applied() == 2; }));
+    QVERIFY(wait_for([&] {
+      for (const auto& m : messages)
+        if (m.at(0).toString().contains("does not exist")) return true;
+      return false;
+    }));
+    w.post(sim::StepOnce{10});
+    QVERIFY(wait_for([&] { return latest_step(w) >= 10; }));  // the run goes on
   }
 
   void thousandRapidCommandsNoDeadlock() {

@@ -39,6 +39,7 @@ class TrajectoryWriter {
   ~TrajectoryWriter();
 
   void write_frame(const World& world);
+  void write_frame(const WorldState& state);  // a state kept earlier (the app's timeline)
   void write_sample(const Observables& o);
   // Run settings kept in /pillarlab (frame interval, CSV path, ...) for `resume`.
   void set_setting(const std::string& key, std::int64_t value);

@@ -35,7 +35,12 @@ struct SaveRun {
 struct OpenTrajectory {
   std::string path;  // plays a saved trajectory back instead of simulating
 };
-using Command = std::variant<SetParams, Reset, StepOnce, SetField, SetInspector, ShowFrame, SaveRun, OpenTrajectory>;
+struct ExportMovie {
+  std::string path;  // MP4 of the timeline in the current field, rendered offscreen (OSMesa)
+  int width = 1280, height = 720, fps = 25;
+};
+using Command = std::variant<SetParams, Reset, StepOnce, SetField, SetInspector, ShowFrame, SaveRun, OpenTrajectory,
+                             ExportMovie>;
 
 class CommandQueue {
  public:

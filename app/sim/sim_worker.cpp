@@ -5,6 +5,8 @@
 
 #include "pillar/errors.h"
 #include "pillar/measure.h"
+#include "headless_renderer.h"
+#include "mp4_writer.h"
 #include "pillar/trajectory.h"
 #include "pillar/units.h"
 
@@ -143,8 +145,50 @@ void SimWorker::open(const std::string& path) {
   emit message("opened '" + QString::fromStdString(path) + "': " + QString::number(timeline_.size()) + " frames");
 }
 
+void SimWorker::export_movie(const ExportMovie& m) {
+  cancel_export_ = false;
+  try {
+    if (timeline_.size() < 2) throw std::runtime_error("record a few frames first (play the run)");
+    render::HeadlessRenderer renderer(m.width, m.height);  // OSMesa on this thread, never the GUI's
+    render::Mp4Writer movie(m.path, m.width, m.height, m.fps);
+    const bool interval = render::field_needs_interval(field_) || field_ == render::Field::Speed;
+    auto scene_at = [&](size_t k) {
+      return interval && k > 0 ? render::build_scene(timeline_[k - 1], &timeline_[k], field_, chains_)
+                               : render::build_scene(timeline_[k], nullptr, field_, chains_);
+    };
+    const size_t first = interval ? 1 : 0;
+    // One camera and one colour range for the whole movie: from the last frame.
+    const render::Scene last = scene_at(timeline_.size() - 1);
+    render::Camera2D cam;
+    cam.fit(last, m.width, m.height, 0.08);
+    const render::ColourScale colours =
+        render::auto_colours(last, field_, report::Colormap::Viridis, render::field_prefers_log(field_));
+    for (size_t k = first; k < timeline_.size(); ++k) {
+      if (cancel_export_ || stop_) throw std::runtime_error("cancelled");
+      render::Scene sc = scene_at(k);
+      const double D = timeline_[k].params.diameter_large_m;
+      for (size_t i = 0; i < timeline_[k].x_m.size(); ++i) {
+        sc.xy[2 * i] = float(timeline_[k].x_m[i] / D);
+        sc.xy[2 * i + 1] = float(timeline_[k].y_m[i] / D);
+      }
+      const double strain = (timeline_[k].bar_top_y0_m - pillar::measure::bar_top_y_m(timeline_[k])) / timeline_[k].height0_m;
+      movie.add(renderer.render(sc, colours, QString("strain %1").arg(strain, 0, 'f', 4), chains_, &cam));
+      emit movie_progress(double(k + 1) / double(timeline_.size()));
+    }
+    movie.finish();
+    emit movie_done(QString::fromStdString(m.path), "");
+  } catch (const std::exception& e) {
+    emit movie_done(QString::fromStdString(m.path), e.what());
+  }
+}
+
 void SimWorker::apply(Command& c) {
   try {
+    if (auto* movie = std::get_if<ExportMovie>(&c)) {
+      export_movie(*movie);
+      ++applied_;
+      return;
+    }
     if (auto* show = std::get_if<ShowFrame>(&c)) {
       shown_ = (show->index >= 0 && show->index < int(timeline_.size())) ? show->index : (playback_ ? shown_ : -1);
       emit shown_frame_changed(shown_);

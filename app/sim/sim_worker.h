@@ -31,6 +31,7 @@ class SimWorker : public QThread {
   void set_playing(bool on) { playing_ = on; }
   bool playing() const { return playing_; }
   void request_stop() { stop_ = true; }
+  void cancel_export() { cancel_export_ = true; }
   TripleBuffer<Snapshot>& snapshots() { return snapshots_; }
   std::uint64_t commands_applied() const { return applied_; }
   pillar::Params params() const;  // the parameters of the current run (copy, locked)
@@ -44,6 +45,8 @@ class SimWorker : public QThread {
   void timeline_changed(QVector<double> strains);      // recorded frames (their strains)
   void shown_frame_changed(int index);                 // -1: live
   void saved(QString path, QString error);             // error empty on success
+  void movie_progress(double fraction);
+  void movie_done(QString path, QString error);        // error empty on success
 
  protected:
   void run() override;
@@ -57,10 +60,11 @@ class SimWorker : public QThread {
   void emit_timeline();
   void save(const std::string& path);
   void open(const std::string& path);
+  void export_movie(const ExportMovie& m);
   void remember_positions();
   const std::vector<double>* positions_before() const;
 
-  std::atomic<bool> playing_{false}, stop_{false};
+  std::atomic<bool> playing_{false}, stop_{false}, cancel_export_{false};
   std::atomic<std::uint64_t> applied_{0};
   CommandQueue commands_;
   TripleBuffer<Snapshot> snapshots_;

@@ -12,6 +12,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QProgressBar>
+#include <QProgressDialog>
 #include <QPushButton>
 #include <QSlider>
 #include <QVBoxLayout>
@@ -225,6 +226,23 @@ void MainWindow::build_menus() {
     const int width = QInputDialog::getInt(this, "Export view", "width in pixels", 2400, 320, 8000, 1, &ok);
     if (ok && !export_view(path, width, int(width * double(viewport_->height()) / viewport_->width())))
       QMessageBox::warning(this, "Export view", "Could not write " + path);
+  });
+  file->addAction("Export movie of the timeline...", this, [this] {
+    const QString path = QFileDialog::getSaveFileName(this, "Export movie", "pillar.mp4", "MP4 (*.mp4)");
+    if (path.isEmpty()) return;
+    play_->setChecked(false);
+    auto* dialog = new QProgressDialog("Rendering the movie (the current field, every recorded frame)...", "Cancel", 0, 1000, this);
+    dialog->setWindowModality(Qt::WindowModal);
+    dialog->setAttribute(Qt::WA_DeleteOnClose);
+    connect(worker_, &sim::SimWorker::movie_progress, dialog, [dialog](double f) { dialog->setValue(int(1000 * f)); });
+    connect(dialog, &QProgressDialog::canceled, this, [this] { worker_->cancel_export(); });
+    connect(worker_, &sim::SimWorker::movie_done, dialog, [this, dialog](const QString& p, const QString& error) {
+      dialog->close();
+      if (error.isEmpty()) statusBar()->showMessage("movie written to " + p, 10000);
+      else QMessageBox::warning(this, "Export movie", "No movie: " + error);
+    });
+    dialog->show();
+    worker_->post(sim::ExportMovie{path.toStdString()});
   });
   file->addAction("Export plots...", this, [this] {
     const QString path = QFileDialog::getSaveFileName(this, "Export plots", "plots.pdf", "PDF (*.pdf);;PNG (*.png)");

@@ -108,6 +108,13 @@ class TstSimWorker : public QObject {
     QVERIFY(in.frame_count() >= strains.size());
     pillar::World resumed(in.state(in.frame_count() - 1));
     resumed.advance(100);
+    // A movie of the timeline, rendered on the engine thread.
+    QSignalSpy movie(&w, &sim::SimWorker::movie_done);
+    const QString mp4 = QDir::tempPath() + "/pillarlab_timeline_test.mp4";
+    w.post(sim::ExportMovie{mp4.toStdString(), 320, 240, 10});
+    QVERIFY(wait_for([&] { return !movie.isEmpty(); }));
+    QVERIFY2(movie.last().at(1).toString().isEmpty(), qPrintable(movie.last().at(1).toString()));
+    QVERIFY(QFileInfo(mp4).size() > 1000);
     // Open it again: playback, no stepping.
     QSignalSpy shown(&w, &sim::SimWorker::shown_frame_changed);
     w.post(sim::OpenTrajectory{path.toStdString()});
@@ -149,5 +156,5 @@ class TstSimWorker : public QObject {
   }
 };
 
-QTEST_GUILESS_MAIN(TstSimWorker)
+QTEST_MAIN(TstSimWorker)  // a QApplication: the movie export paints text
 #include "tst_sim_worker.moc"

@@ -121,10 +121,19 @@ void SimWorker::open(const std::string& path) {
   std::vector<pillar::WorldState> frames;
   for (size_t k = 0; k < steps.size(); k += stride) frames.push_back(in.state(std::int64_t(k)));
   world_ = std::make_unique<pillar::World>(frames.back());
+  // The file's first frame is its packing: Reset restarts the run from there.
+  const pillar::WorldState& f0 = frames.front();
   packing_ = pillar::Packing{};
-  packing_.n = int(frames.front().x_m.size());
-  packing_.seed = frames.front().params.seed;
-  packing_.species = frames.front().species;
+  packing_.n = int(f0.x_m.size());
+  packing_.seed = f0.params.seed;
+  packing_.x_m = f0.x_m;
+  packing_.y_m = f0.y_m;
+  packing_.radius_m = f0.radius_m;
+  packing_.species = f0.species;
+  packing_.width0_m = f0.width0_m;
+  packing_.height0_m = f0.height0_m;
+  packing_.bar_bottom_y_m = f0.bar_bottom_y_m;
+  packing_.bar_top_y_m = f0.bar_top_y0_m;
   {
     std::lock_guard<std::mutex> lock(params_mutex_);
     params_ = world_->params();

@@ -121,6 +121,11 @@ class TstSimWorker : public QObject {
     QVERIFY(wait_for([&] { return !shown.isEmpty() && shown.last().at(0).toInt() == 0; }));
     w.set_playing(true);
     QVERIFY(wait_for([&] { return shown.last().at(0).toInt() >= 2; }));
+    // Reset after opening: a live run from the file's first frame.
+    w.set_playing(false);
+    w.post(sim::Reset{});
+    w.post(sim::StepOnce{20});
+    QVERIFY(wait_for([&] { return latest_step(w) == 20; }));
   }
 
   void openingAForeignFileKeepsTheRun() {

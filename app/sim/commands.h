@@ -39,8 +39,9 @@ struct ExportMovie {
   std::string path;  // MP4 of the timeline in the current field, rendered offscreen (OSMesa)
   int width = 1280, height = 720, fps = 25;
 };
+struct ComputeCrossover {};  // the crossover cloud and fit from the timeline
 using Command = std::variant<SetParams, Reset, StepOnce, SetField, SetInspector, ShowFrame, SaveRun, OpenTrajectory,
-                             ExportMovie>;
+                             ExportMovie, ComputeCrossover>;
 
 class CommandQueue {
  public:

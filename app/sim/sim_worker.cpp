@@ -20,6 +20,7 @@ constexpr int kRingSlots = 9;              // interval / 8 apart: the newest and
 
 SimWorker::SimWorker(QObject* parent) : QThread(parent) {
   qRegisterMetaType<QVector<sim::Sample>>("QVector<sim::Sample>");
+  qRegisterMetaType<sim::CrossoverResult>("sim::CrossoverResult");
 }
 
 SimWorker::~SimWorker() {
@@ -191,8 +192,54 @@ void SimWorker::export_movie(const ExportMovie& m) {
   }
 }
 
+// The study's protocol on the timeline: frames are timeline_spacing_ apart; intervals of
+// {2, 4, ..., 128}/15 R/v_c and start times (2/3) R/v_c apart, as far as the frames allow.
+void SimWorker::compute_crossover() {
+  CrossoverResult r;
+  if (timeline_.size() < 3) {
+    r.note = "record more of the run first";
+    emit crossover_ready(r);
+    return;
+  }
+  const pillar::Params& p = timeline_.front().params;
+  const double frame_tau = double(timeline_spacing_) * p.dt_s / pillar::measure::interval_s(p, 1.0);
+  std::vector<const pillar::WorldState*> frames;
+  for (const auto& st : timeline_) frames.push_back(&st);
+  std::vector<int> lags;
+  QStringList missing;
+  for (int k = 1; k <= 64; k *= 2) {
+    const int lag = int(std::lround(2.0 * k / 15 / frame_tau));
+    if (lag >= 1 && lag < int(frames.size())) lags.push_back(lag);
+    else missing << QString("%1/15").arg(2 * k);
+  }
+  const int start_frames = std::max(1, int(std::lround(2.0 / 3 / frame_tau)));
+  std::vector<double> eta, d2;
+  pillar::measure::crossover_cloud(frames, start_frames, lags, eta, d2);
+  const auto fit = pillar::measure::fit_crossover(eta, d2);
+  const size_t stride = std::max<size_t>(1, eta.size() / 20000);
+  for (size_t i = 0; i < eta.size(); i += stride)
+    if (eta[i] > 1e-8) {
+      r.eta_s.push_back(eta[i]);
+      r.d2min_R2.push_back(d2[i]);
+    }
+  r.bin_eta_s = QVector<double>(fit.bin_eta_s.begin(), fit.bin_eta_s.end());
+  r.bin_d2min_R2 = QVector<double>(fit.bin_d2min_R2.begin(), fit.bin_d2min_R2.end());
+  r.theta = fit.theta;
+  r.theta_error = fit.theta_error;
+  r.eta_c = fit.eta_c;
+  r.eta_c_error = fit.eta_c_error;
+  r.points = fit.points;
+  if (!missing.isEmpty()) r.note = "intervals not yet available (R/v_c): " + missing.join(", ");
+  emit crossover_ready(r);
+}
+
 void SimWorker::apply(Command& c) {
   try {
+    if (std::holds_alternative<ComputeCrossover>(c)) {
+      compute_crossover();
+      ++applied_;
+      return;
+    }
     if (auto* movie = std::get_if<ExportMovie>(&c)) {
       export_movie(*movie);
       ++applied_;

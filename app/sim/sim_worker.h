@@ -16,6 +16,14 @@
 
 namespace sim {
 
+struct CrossoverResult {
+  QVector<double> eta_s, d2min_R2;          // the cloud, thinned to at most 20000 points
+  QVector<double> bin_eta_s, bin_d2min_R2;  // the fitted bin means
+  double theta = 0, theta_error = 0, eta_c = 0, eta_c_error = 0;
+  int points = 0;
+  QString note;  // what limited the protocol, if anything
+};
+
 struct Sample {
   double strain, stress_mgmu_per_D, bar_force_mgmu, kappa;  // kappa NaN until an interval exists
 };
@@ -46,6 +54,7 @@ class SimWorker : public QThread {
   void shown_frame_changed(int index);                 // -1: live
   void saved(QString path, QString error);             // error empty on success
   void movie_progress(double fraction);
+  void crossover_ready(sim::CrossoverResult result);
   void movie_done(QString path, QString error);        // error empty on success
 
  protected:
@@ -61,6 +70,7 @@ class SimWorker : public QThread {
   void save(const std::string& path);
   void open(const std::string& path);
   void export_movie(const ExportMovie& m);
+  void compute_crossover();
   void remember_positions();
   const std::vector<double>* positions_before() const;
 

@@ -135,6 +135,8 @@ MainWindow::MainWindow(const pillar::Params& initial, QWidget* parent) : QMainWi
       show_frame(best);
     }
   });
+  connect(plots_, &PlotPanel::crossover_requested, this, [this] { worker_->post(sim::ComputeCrossover{}); });
+  connect(worker_, &sim::SimWorker::crossover_ready, plots_, &PlotPanel::show_crossover);
   connect(worker_, &sim::SimWorker::saved, this, [this](const QString& path, const QString& error) {
     if (error.isEmpty()) statusBar()->showMessage("saved the run to " + path, 10000);
     else QMessageBox::warning(this, "Save run", "Could not save " + path + ":\n" + error);

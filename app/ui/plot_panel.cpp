@@ -1,8 +1,12 @@
 #include "plot_panel.h"
 
+#include <QPushButton>
+#include <QTabWidget>
 #include <QVBoxLayout>
 #include <cmath>
 #include <qcustomplot.h>
+
+#include "pillar/measure.h"
 
 namespace ui {
 
@@ -22,9 +26,28 @@ PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent) {
   stress_ = make_plot("strain", "stress [m g mu / D]");
   force_ = make_plot("strain", "F_bar [m g mu]");
   kappa_ = make_plot("strain", "kappa = P_gs / P_in");
-  layout->addWidget(stress_, 2);
-  layout->addWidget(force_, 1);
-  layout->addWidget(kappa_, 1);
+  // Live curves on one tab, the crossover cloud (computed on request) on the other.
+  auto* tabs = new QTabWidget;
+  auto* live = new QWidget;
+  auto* live_layout = new QVBoxLayout(live);
+  live_layout->addWidget(stress_, 2);
+  live_layout->addWidget(force_, 1);
+  live_layout->addWidget(kappa_, 1);
+  tabs->addTab(live, "Curves");
+  auto* cross = new QWidget;
+  auto* cross_layout = new QVBoxLayout(cross);
+  crossover_ = make_plot("eta_s", "D2min / R^2");
+  for (QCPAxis* axis : {crossover_->xAxis, crossover_->yAxis}) {
+    axis->setScaleType(QCPAxis::stLogarithmic);
+    axis->setTicker(QSharedPointer<QCPAxisTickerLog>(new QCPAxisTickerLog));
+  }
+  auto* compute = new QPushButton("Compute from the timeline");
+  compute->setToolTip("Affine fits of the recorded frames at intervals 2/15 ... 128/15 R/v_c, then the fit of Theta and eta_c");
+  connect(compute, &QPushButton::clicked, this, &PlotPanel::crossover_requested);
+  cross_layout->addWidget(crossover_, 1);
+  cross_layout->addWidget(compute);
+  tabs->addTab(cross, "Crossover");
+  layout->addWidget(tabs);
   stress_graph_ = stress_->addGraph();
   stress_graph_->setPen(QPen(QColor(0, 114, 178), 1.5));
   current_ = stress_->addGraph();
@@ -61,6 +84,40 @@ void PlotPanel::add(const QVector<sim::Sample>& samples) {
     p->rescaleAxes();
     p->replot(QCustomPlot::rpQueuedReplot);
   }
+}
+
+void PlotPanel::show_crossover(const sim::CrossoverResult& r) {
+  crossover_->clearGraphs();
+  crossover_->clearItems();
+  QCPGraph* cloud = crossover_->addGraph();
+  cloud->setLineStyle(QCPGraph::lsNone);
+  cloud->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, QColor(150, 150, 150), 2));
+  cloud->setData(r.eta_s, r.d2min_R2);
+  QCPGraph* bins = crossover_->addGraph();
+  bins->setLineStyle(QCPGraph::lsNone);
+  bins->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, Qt::black, 6));
+  bins->setData(r.bin_eta_s, r.bin_d2min_R2);
+  if (r.theta > 0 && !r.bin_eta_s.isEmpty()) {
+    QCPGraph* model = crossover_->addGraph();
+    model->setPen(QPen(QColor(213, 94, 0), 2));
+    QVector<double> x, y;
+    for (int k = 0; k <= 100; ++k) {
+      const double e = r.bin_eta_s.front() * std::pow(r.bin_eta_s.back() / r.bin_eta_s.front(), k / 100.0);
+      x << e;
+      y << pillar::measure::crossover_model(e, r.theta, r.eta_c);
+    }
+    model->setData(x, y);
+  }
+  auto* text = new QCPItemText(crossover_);
+  text->setPositionAlignment(Qt::AlignTop | Qt::AlignLeft);
+  text->position->setType(QCPItemPosition::ptAxisRectRatio);
+  text->position->setCoords(0.03, 0.04);
+  text->setTextAlignment(Qt::AlignLeft);
+  text->setText(QString("Theta = %1 +- %2\neta_c = %3 +- %4\n%5 points%6")
+                    .arg(r.theta, 0, 'g', 3).arg(r.theta_error, 0, 'g', 2).arg(r.eta_c, 0, 'g', 3)
+                    .arg(r.eta_c_error, 0, 'g', 2).arg(r.points).arg(r.note.isEmpty() ? "" : "\n" + r.note));
+  crossover_->rescaleAxes();
+  crossover_->replot();
 }
 
 bool PlotPanel::save(const QString& base, const QString& ext) {

@@ -16,15 +16,17 @@ class PlotPanel : public QWidget {
   explicit PlotPanel(QWidget* parent = nullptr);
   void clear();
   void add(const QVector<sim::Sample>& samples);
+  void show_crossover(const sim::CrossoverResult& r);
   int sample_count() const { return count_; }
   // Writes the three plots as <base>_stress.<ext> etc.; ext png, pdf or svg-less (png/pdf).
   bool save(const QString& base, const QString& ext);
 
  signals:
   void strain_clicked(double strain);  // a click on the stress-strain plot: jump there
+  void crossover_requested();
 
  private:
-  QCustomPlot *stress_, *force_, *kappa_;
+  QCustomPlot *stress_, *force_, *kappa_, *crossover_;
   QCPGraph *stress_graph_, *current_, *force_graph_, *kappa_graph_;
   int count_ = 0;
 };

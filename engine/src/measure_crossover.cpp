@@ -44,6 +44,23 @@ struct Residuals {
 };
 }  // namespace
 
+void crossover_cloud(const std::vector<const WorldState*>& frames, int start_frames, const std::vector<int>& lags,
+                     std::vector<double>& eta, std::vector<double>& d2) {
+  if (frames.empty()) return;
+  const double D = frames.front()->params.diameter_large_m, R2 = 0.25 * D * D;
+  for (int lag : lags) {
+    int starts = 0;
+    for (int a = 0; a + lag < int(frames.size()) && starts < 8; a += std::max(1, start_frames), ++starts) {
+      const AffineFit fit = affine_fit(*frames[a], *frames[a + lag], 1.25 * D);
+      for (size_t i = 0; i < fit.eta_s.size(); ++i)
+        if (std::isfinite(fit.d2min_m2[i])) {
+          eta.push_back(fit.eta_s[i]);
+          d2.push_back(fit.d2min_m2[i] / R2);
+        }
+    }
+  }
+}
+
 CrossoverFit fit_crossover(const std::vector<double>& eta_s, const std::vector<double>& d2) {
   CrossoverFit fit;
   const double eta_floor = 1e-8;

@@ -108,6 +108,13 @@ class TstSimWorker : public QObject {
     QVERIFY(in.frame_count() >= strains.size());
     pillar::World resumed(in.state(in.frame_count() - 1));
     resumed.advance(100);
+    // The crossover from the timeline: a cloud, a fit, and a note of what is not yet available.
+    QSignalSpy crossover(&w, &sim::SimWorker::crossover_ready);
+    w.post(sim::ComputeCrossover{});
+    QVERIFY(wait_for([&] { return !crossover.isEmpty(); }));
+    const auto result = crossover.last().at(0).value<sim::CrossoverResult>();
+    QVERIFY(result.eta_s.size() > 100);
+    QVERIFY(!result.note.isEmpty());  // a short run: the long intervals are missing, and it says so
     // A movie of the timeline, rendered on the engine thread.
     QSignalSpy movie(&w, &sim::SimWorker::movie_done);
     const QString mp4 = QDir::tempPath() + "/pillarlab_timeline_test.mp4";

@@ -104,6 +104,11 @@ struct CrossoverFit {
   std::vector<double> bin_eta_s, bin_d2min_R2, bin_sem;
 };
 double crossover_model(double eta_s, double theta, double eta_c);
+// The cloud over frames spaced `frame_interval_tau` R/v_c apart: start times every
+// `start_frames` frames (at most 8 per interval), intervals of `lag` frames for each lag given.
+// Appends (eta_s, D2min/R^2) of every grain with a value.
+void crossover_cloud(const std::vector<const WorldState*>& frames, int start_frames,
+                     const std::vector<int>& lags, std::vector<double>& eta_s, std::vector<double>& d2min_R2);
 CrossoverFit fit_crossover(const std::vector<double>& eta_s, const std::vector<double>& d2min_R2);
 
 }  // namespace pillar::measure

@@ -123,6 +123,14 @@ void ParameterPanel::revalidate() {
   const auto p = edited(&why);
   apply_->setEnabled(bool(p));
   status_->setText(p ? "" : why);
+  // Also mark the field a combined check names (e.g. dt against the stability limit).
+  for (const pillar::ParamInfo& info : pillar::param_table())
+    if (!p && why.contains(QString("(--%1)").arg(QString::fromStdString(info.key))))
+      fields_[info.key]->setStyleSheet("background: #ffd6d6");
+  if (!p) {
+    quasistatic_->clear();
+    packing_note_->clear();
+  }
   if (p) {
     const double q = p->quasistatic_ratio();
     quasistatic_->setText(QString("quasistatic ratio 2 k_n v dt / (m g mu) = %1%2").arg(q, 0, 'g', 3).arg(q > 0.05 ? "  (above 0.05: not quasistatic)" : ""));

@@ -48,7 +48,7 @@ void validate(const Params& p) {
   }
   const double limit = p.dt_stability_limit_s();
   if (p.dt_s >= limit) {
-    throw ParamError("time step dt = " + fmt(p.dt_s) +
+    throw ParamError("time step dt (--dt) = " + fmt(p.dt_s) +
                      " s is beyond the stability limit of the stiffest contact, " + fmt(limit) +
                      " s = 2 sqrt(m_small / (2 k_n)); allowed: dt < " + fmt(limit) +
                      " s (the study uses 1e-5 s at k_n = 10 N/mm)");

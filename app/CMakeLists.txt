@@ -16,7 +16,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
 set(PILLAR_SHADERS ${PROJECT_SOURCE_DIR}/shaders/grain.vert ${PROJECT_SOURCE_DIR}/shaders/grain.frag
-  ${PROJECT_SOURCE_DIR}/shaders/flat.vert ${PROJECT_SOURCE_DIR}/shaders/flat.frag)
+  ${PROJECT_SOURCE_DIR}/shaders/flat.vert ${PROJECT_SOURCE_DIR}/shaders/flat.frag
+  ${PROJECT_SOURCE_DIR}/shaders/grain_points.vert ${PROJECT_SOURCE_DIR}/shaders/grain_points.frag)
 set(PILLAR_SHADER_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/shader_sources.h)
 string(REPLACE ";" "|" PILLAR_SHADER_LIST "${PILLAR_SHADERS}")  # one shell word
 add_custom_command(OUTPUT ${PILLAR_SHADER_HEADER}

@@ -65,7 +65,8 @@ bool GrainRenderer::init(const GlApi& gl, std::string* error) {
   gl_ = &gl;
   grain_program_ = link(gl, shaders::kGrainVert, shaders::kGrainFrag, error);
   flat_program_ = link(gl, shaders::kFlatVert, shaders::kFlatFrag, error);
-  if (!grain_program_ || !flat_program_) return false;
+  points_program_ = link(gl, shaders::kGrain_pointsVert, shaders::kGrain_pointsFrag, error);
+  if (!grain_program_ || !flat_program_ || !points_program_) return false;
   const float quad[8] = {-1, -1, 1, -1, -1, 1, 1, 1};  // a triangle strip
   GLuint buffers[6];
   gl.GenBuffers(6, buffers);
@@ -116,12 +117,14 @@ void GrainRenderer::release() {
   gl.DeleteTextures(1, &colormap_tex_);
   gl.DeleteProgram(grain_program_);
   gl.DeleteProgram(flat_program_);
+  gl.DeleteProgram(points_program_);
   gl_ = nullptr;
 }
 
 void GrainRenderer::upload(const Scene& s) {
   const GlApi& gl = *gl_;
   count_ = s.size();
+  max_radius_ = s.radius.empty() ? 0.5f : *std::max_element(s.radius.begin(), s.radius.end());
   const bool grow = count_ > capacity_;
   if (grow) capacity_ = std::max(count_, 2 * capacity_);
   auto put = [&](GLuint vbo, const std::vector<float>& data, int per_grain) {
@@ -188,18 +191,28 @@ void GrainRenderer::draw(const Camera2D& cam, int width, int height, const Colou
   const float sx = float(2 * cam.px_per_D / width), sy = float(2 * cam.px_per_D / height);
   const float ox = float(-cam.centre_x) * sx, oy = float(-cam.centre_y) * sy;
   set_colormap(colours.map);
-  gl.UseProgram(grain_program_);
-  gl.Uniform2f(gl.GetUniformLocation(grain_program_, "u_scale"), sx, sy);
-  gl.Uniform2f(gl.GetUniformLocation(grain_program_, "u_offset"), ox, oy);
-  gl.Uniform1f(gl.GetUniformLocation(grain_program_, "u_pixel"), float(1.0 / cam.px_per_D));
-  gl.Uniform1f(gl.GetUniformLocation(grain_program_, "u_lo"), colours.lo);
-  gl.Uniform1f(gl.GetUniformLocation(grain_program_, "u_hi"), colours.hi > colours.lo ? colours.hi : colours.lo + 1);
-  gl.Uniform1i(gl.GetUniformLocation(grain_program_, "u_log"), colours.log ? 1 : 0);
+  // Small discs as point sprites (one vertex each), large ones as instanced quads.
+  const bool points = 2.0 * max_radius_ * cam.px_per_D <= point_sprite_max_px;
+  const GLuint program = points ? points_program_ : grain_program_;
+  gl.UseProgram(program);
+  gl.Uniform2f(gl.GetUniformLocation(program, "u_scale"), sx, sy);
+  gl.Uniform2f(gl.GetUniformLocation(program, "u_offset"), ox, oy);
+  gl.Uniform1f(gl.GetUniformLocation(program, "u_pixel"), float(1.0 / cam.px_per_D));
+  gl.Uniform1f(gl.GetUniformLocation(program, "u_px_per_D"), float(cam.px_per_D));
+  gl.Uniform1f(gl.GetUniformLocation(program, "u_lo"), colours.lo);
+  gl.Uniform1f(gl.GetUniformLocation(program, "u_hi"), colours.hi > colours.lo ? colours.hi : colours.lo + 1);
+  gl.Uniform1i(gl.GetUniformLocation(program, "u_log"), colours.log ? 1 : 0);
   gl.ActiveTexture(GL_TEXTURE0);
   gl.BindTexture(GL_TEXTURE_2D, colormap_tex_);
-  gl.Uniform1i(gl.GetUniformLocation(grain_program_, "u_colormap"), 0);
+  gl.Uniform1i(gl.GetUniformLocation(program, "u_colormap"), 0);
   gl.BindVertexArray(grain_vao_);
-  if (count_) gl.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, count_);
+  if (count_ && points) {
+    gl.Enable(GL_PROGRAM_POINT_SIZE);
+    gl.DrawArraysInstanced(GL_POINTS, 0, 1, count_);  // one point per instance
+    gl.Disable(GL_PROGRAM_POINT_SIZE);
+  } else if (count_) {
+    gl.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, count_);
+  }
   gl.UseProgram(flat_program_);
   gl.Uniform2f(gl.GetUniformLocation(flat_program_, "u_scale"), sx, sy);
   gl.Uniform2f(gl.GetUniformLocation(flat_program_, "u_offset"), ox, oy);

@@ -41,21 +41,32 @@ int main(int argc, char** argv) {
       const double total = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       if (k >= 2) best_image = std::min(best_image, total);
     }
-    // GL alone: draw + glFinish, no read-back (a second render on the same uploaded scene).
+    // GL alone: draw + glFinish, no read-back (a second render on the same uploaded scene), with
+    // the default path (point sprites for small discs) and, for comparison, quads always.
     render::GrainRenderer gr;
     std::string error;
     gr.init(renderer.gl(), &error);
     gr.upload(s);
-    for (int k = 0; k < 12; ++k) {
-      const auto t0 = std::chrono::steady_clock::now();
-      gr.draw(cam, w, h, colours, false);
-      renderer.gl().Finish();
-      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      if (k >= 2) best = std::min(best, ms);
-    }
+    auto time_draw = [&] {
+      double b = INFINITY;
+      for (int k = 0; k < 12; ++k) {
+        const auto t0 = std::chrono::steady_clock::now();
+        gr.draw(cam, w, h, colours, false);
+        renderer.gl().Finish();
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        if (k >= 2) b = std::min(b, ms);
+      }
+      return b;
+    };
+    best = time_draw();
+    const float default_points = gr.point_sprite_max_px;
+    gr.point_sprite_max_px = 0;
+    const double quads = time_draw();
+    gr.point_sprite_max_px = default_points;
     gr.release();
     std::printf("%d,%d,%d,%.2f\n", n, w, h, best);
-    std::fprintf(stderr, "N = %d: with upload and read-back to an image: %.2f ms\n", n, best_image);
+    std::fprintf(stderr, "N = %d: quads only %.2f ms (default / quads = %.2f); with upload and read-back %.2f ms; disc %.1f px\n",
+                 n, quads, best / quads, best_image, 2 * 0.5 * cam.px_per_D);
     std::fflush(stdout);
   }
   return 0;

@@ -14,6 +14,15 @@ namespace sim {
 
 namespace {
 using Clock = std::chrono::steady_clock;
+
+// Draws the grains where `s` has them (values may come from an interval that ended earlier).
+void place_grains(render::Scene& scene, const pillar::WorldState& s) {
+  const double D = s.params.diameter_large_m;
+  for (size_t i = 0; i < s.x_m.size(); ++i) {
+    scene.xy[2 * i] = float(s.x_m[i] / D);
+    scene.xy[2 * i + 1] = float(s.y_m[i] / D);
+  }
+}
 constexpr double kIntervalTau = 2.0 / 15;  // R/v_c: the study's default for v, J2, D2min
 constexpr int kRingSlots = 9;              // interval / 8 apart: the newest and 8 older
 }  // namespace
@@ -122,19 +131,7 @@ void SimWorker::open(const std::string& path) {
   std::vector<pillar::WorldState> frames;
   for (size_t k = 0; k < steps.size(); k += stride) frames.push_back(in.state(std::int64_t(k)));
   world_ = std::make_unique<pillar::World>(frames.back());
-  // The file's first frame is its packing: Reset restarts the run from there.
-  const pillar::WorldState& f0 = frames.front();
-  packing_ = pillar::Packing{};
-  packing_.n = int(f0.x_m.size());
-  packing_.seed = f0.params.seed;
-  packing_.x_m = f0.x_m;
-  packing_.y_m = f0.y_m;
-  packing_.radius_m = f0.radius_m;
-  packing_.species = f0.species;
-  packing_.width0_m = f0.width0_m;
-  packing_.height0_m = f0.height0_m;
-  packing_.bar_bottom_y_m = f0.bar_bottom_y_m;
-  packing_.bar_top_y_m = f0.bar_top_y0_m;
+  packing_ = pillar::packing_from_state(frames.front());  // Reset restarts from the first frame
   {
     std::lock_guard<std::mutex> lock(params_mutex_);
     params_ = world_->params();
@@ -176,11 +173,7 @@ void SimWorker::export_movie(const ExportMovie& m) {
     for (size_t k = first; k < timeline_.size(); ++k) {
       if (cancel_export_ || stop_) throw std::runtime_error("cancelled");
       render::Scene sc = scene_at(k);
-      const double D = timeline_[k].params.diameter_large_m;
-      for (size_t i = 0; i < timeline_[k].x_m.size(); ++i) {
-        sc.xy[2 * i] = float(timeline_[k].x_m[i] / D);
-        sc.xy[2 * i + 1] = float(timeline_[k].y_m[i] / D);
-      }
+      place_grains(sc, timeline_[k]);
       const double strain = (timeline_[k].bar_top_y0_m - pillar::measure::bar_top_y_m(timeline_[k])) / timeline_[k].height0_m;
       movie.add(renderer.render(sc, colours, QString("strain %1").arg(strain, 0, 'f', 4), chains_, &cam));
       emit movie_progress(double(k + 1) / double(timeline_.size()));
@@ -327,11 +320,7 @@ void SimWorker::publish_recorded(int k) {
   const pillar::WorldState* earlier = k > 0 ? &timeline_[k - 1] : nullptr;
   if (interval_field && earlier) {
     s.scene = render::build_scene(*earlier, &st, field_, chains_);
-    const double D = p.diameter_large_m;
-    for (size_t i = 0; i < st.x_m.size(); ++i) {
-      s.scene.xy[2 * i] = float(st.x_m[i] / D);
-      s.scene.xy[2 * i + 1] = float(st.y_m[i] / D);
-    }
+    place_grains(s.scene, st);
   } else {
     s.scene = render::build_scene(st, nullptr, field_, chains_);
   }
@@ -383,10 +372,9 @@ void SimWorker::publish() {
     now.step = ring_step_.back();
     s.scene = render::build_scene(earlier, &now, field_, chains_);
     // Draw the current positions with the values of the last complete interval.
-    for (int i = 0; i < world_->size(); ++i) {
-      s.scene.xy[2 * i] = float(world_->x()[i] / D);
-      s.scene.xy[2 * i + 1] = float(world_->y()[i] / D);
-    }
+    now.x_m = world_->x();
+    now.y_m = world_->y();
+    place_grains(s.scene, now);
   } else {
     s.scene = render::build_scene(now, nullptr, interval_field ? render::Field::Species : field_, chains_);
     if (interval_field) std::fill(s.scene.value.begin(), s.scene.value.end(), NAN);  // not yet

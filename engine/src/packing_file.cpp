@@ -7,6 +7,7 @@
 #include "pillar/param_info.h"
 #include "pillar/trajectory.h"
 #include "pillar/version.h"
+#include "pillar/world.h"
 
 namespace pillar {
 
@@ -98,18 +99,7 @@ Packing read_packing(const std::string& path) {
   // A trajectory: its first frame, before any compression, is the packing.
   TrajectoryReader reader(path);
   if (reader.frame_count() == 0) throw FileError("trajectory '" + path + "' has no frames");
-  WorldState s = reader.state(0);
-  pk.n = int(s.x_m.size());
-  pk.seed = s.params.seed;
-  pk.x_m = s.x_m;
-  pk.y_m = s.y_m;
-  pk.radius_m = s.radius_m;
-  pk.species = s.species;
-  pk.width0_m = s.width0_m;
-  pk.height0_m = s.height0_m;
-  pk.bar_bottom_y_m = s.bar_bottom_y_m;
-  pk.bar_top_y_m = s.bar_top_y0_m;
-  return pk;
+  return packing_from_state(reader.state(0));
 }
 
 }  // namespace pillar

@@ -221,6 +221,21 @@ void World::remove_bars() {
   std::fill(impl_->g.ut_bottom.begin(), impl_->g.ut_bottom.end(), 0.0);
 }
 
+Packing packing_from_state(const WorldState& s) {
+  Packing p;
+  p.n = int(s.x_m.size());
+  p.seed = s.params.seed;
+  p.x_m = s.x_m;
+  p.y_m = s.y_m;
+  p.radius_m = s.radius_m;
+  p.species = s.species;
+  p.width0_m = s.width0_m;
+  p.height0_m = s.height0_m;
+  p.bar_bottom_y_m = s.bar_bottom_y_m;
+  p.bar_top_y_m = s.bar_top_y0_m;
+  return p;
+}
+
 Packing packing_from_grains(const std::vector<double>& x_m, const std::vector<double>& y_m,
                             const std::vector<double>& radius_m,
                             const std::vector<Species>& species) {

@@ -85,6 +85,10 @@ class World {
   std::unique_ptr<Impl> impl_;
 };
 
+// The packing a state's run started from, taking positions from that state: its first frame
+// is the packing itself.
+Packing packing_from_state(const WorldState& s);
+
 // A small hand-built packing (no generator): grains at given places, bars tangent to them.
 Packing packing_from_grains(const std::vector<double>& x_m, const std::vector<double>& y_m,
                             const std::vector<double>& radius_m, const std::vector<Species>& species);

@@ -23,7 +23,7 @@ class TstCrashSafety : public QObject {
       const QString out = path(QString("k%1.h5").arg(trial));
       QProcess p;
       p.start(cli_path(), {"run", "--packing", path("pack.h5"), "--strain", "0.01", "--every", "0.00005",
-                           "--speedup", "20", "--quiet", "--out", out});
+                           "--speedup", "5", "--quiet", "--out", out});  // ~4 s: most kills land mid-run
       QVERIFY(p.waitForStarted());
       QTest::qWait(300 + int(rng.uniform() * 2500));
       if (p.state() == QProcess::Running) {

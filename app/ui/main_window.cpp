@@ -8,7 +8,9 @@
 #include <QDockWidget>
 #include <QFileDialog>
 #include <QInputDialog>
+#include <QDoubleValidator>
 #include <QLabel>
+#include <QLineEdit>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QProgressBar>
@@ -193,11 +195,32 @@ void MainWindow::build_toolbar() {
   chains_box_ = new QCheckBox("force chains");
   bar->addWidget(log_box_);
   bar->addWidget(chains_box_);
+  // Colour range: automatic (2nd to 98th percentile of the frame) or fixed, e.g. for a movie.
+  fixed_box_ = new QCheckBox("fixed range");
+  fixed_box_->setToolTip("Keep the colour range fixed instead of following each frame");
+  range_lo_ = new QLineEdit("0");
+  range_hi_ = new QLineEdit("1");
+  for (QLineEdit* e : {range_lo_, range_hi_}) {
+    e->setMaximumWidth(70);
+    e->setValidator(new QDoubleValidator(e));
+  }
+  bar->addWidget(fixed_box_);
+  bar->addWidget(range_lo_);
+  bar->addWidget(range_hi_);
   auto changed = [this] {
     DisplayOptions d;
     d.colormap = report::colormap_from_name(colormap_box_->currentText());
     d.log = log_box_->isChecked();
     d.chains = chains_box_->isChecked();
+    d.fixed_range = fixed_box_->isChecked();
+    d.lo = range_lo_->text().toFloat();
+    d.hi = range_hi_->text().toFloat();
+    const bool valid = d.hi > d.lo && (!d.log || d.lo > 0);
+    for (QLineEdit* e : {range_lo_, range_hi_}) e->setStyleSheet(d.fixed_range && !valid ? "background: #ffd6d6" : "");
+    if (d.fixed_range && !valid) {
+      statusBar()->showMessage("fixed range: the upper value must exceed the lower (and both be > 0 on a log scale)", 8000);
+      d.fixed_range = false;
+    }
     viewport_->set_display(d);
     send_field();
   };
@@ -208,6 +231,9 @@ void MainWindow::build_toolbar() {
   connect(colormap_box_, &QComboBox::currentIndexChanged, this, changed);
   connect(log_box_, &QCheckBox::toggled, this, changed);
   connect(chains_box_, &QCheckBox::toggled, this, changed);
+  connect(fixed_box_, &QCheckBox::toggled, this, changed);
+  connect(range_lo_, &QLineEdit::editingFinished, this, changed);
+  connect(range_hi_, &QLineEdit::editingFinished, this, changed);
 }
 
 void MainWindow::build_menus() {
@@ -308,10 +334,9 @@ void MainWindow::step_once() { worker_->post(sim::StepOnce{100}); }
 void MainWindow::reset_run() { worker_->post(sim::Reset{}); }
 
 bool MainWindow::export_view(const QString& path, int width, int height) {
-  QImage image = viewport_->grab_with_overlay();  // the view as drawn, colour and scale bar burned in
-  if (image.isNull()) return false;
-  if (image.width() != width) image = image.scaled(width, height, Qt::KeepAspectRatio, Qt::SmoothTransformation);
-  return image.save(path);
+  // Rendered afresh at the asked size (not an enlarged screen grab), colour and scale bar burned in.
+  const QImage image = viewport_->render_at(width & ~1, height & ~1);
+  return !image.isNull() && image.save(path);
 }
 
 void MainWindow::update_status() {

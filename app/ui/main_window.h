@@ -9,6 +9,7 @@
 class QAction;
 class QComboBox;
 class QCheckBox;
+class QLineEdit;
 class QLabel;
 class QProgressBar;
 class QSlider;
@@ -52,7 +53,8 @@ class MainWindow : public QMainWindow {
   InspectorPanel* inspector_;
   QAction *play_, *presentation_;
   QComboBox *field_box_, *colormap_box_;
-  QCheckBox *log_box_, *chains_box_;
+  QCheckBox *log_box_, *chains_box_, *fixed_box_;
+  QLineEdit *range_lo_, *range_hi_;
   QLabel* status_;
   QProgressBar* progress_;
   QSlider* timeline_;

@@ -6,7 +6,10 @@
 #include <QWheelEvent>
 #include <cmath>
 
+#include <thread>
+
 #include "affine_local.h"
+#include "headless_renderer.h"
 #include "overlay.h"
 
 namespace ui {
@@ -52,6 +55,31 @@ void ViewportWidget::paint_2d(QPainter& p, int w, int h) {
   const QString caption = QString("strain %1   step %2").arg(s->strain, 0, 'f', 4).arg(s->step);
   render::paint_overlay(p, w, h, colours_, camera_.px_per_D, caption);
   paint_inspector(p);
+}
+
+QImage ViewportWidget::render_at(int width, int height) {
+  const sim::Snapshot* s = current();
+  if (!s) return {};
+  // The same part of the pillar as on screen, scaled to the new size.
+  render::Camera2D cam = camera_;
+  const double r = devicePixelRatioF();
+  cam.px_per_D *= std::min(width / (this->width() * r), height / (this->height() * r));
+  const render::Scene scene = s->scene;
+  const render::ColourScale colours = colours_;
+  const bool chains = display_.chains;
+  const QString caption = QString("strain %1   step %2").arg(s->strain, 0, 'f', 4).arg(s->step);
+  QImage image;
+  std::string error;
+  std::thread worker([&] {
+    try {
+      render::HeadlessRenderer renderer(width, height);
+      image = renderer.render(scene, colours, caption, chains, &cam, true);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  });
+  worker.join();
+  return image;
 }
 
 QImage ViewportWidget::grab_with_overlay() {

@@ -33,6 +33,9 @@ class ViewportWidget : public QOpenGLWidget {
   void paint_2d(QPainter& p, int width, int height);
   // The view as drawn plus its 2D layer, for figure export.
   QImage grab_with_overlay();
+  // The same view rendered afresh at width x height (any resolution) by the headless renderer,
+  // on its own thread (OSMesa never runs on the GUI thread), with the overlay.
+  QImage render_at(int width, int height);
 
  signals:
   void grain_selected(int index);

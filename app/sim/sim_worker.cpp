@@ -25,6 +25,20 @@ void place_grains(render::Scene& scene, const pillar::WorldState& s) {
 }
 constexpr double kIntervalTau = 2.0 / 15;  // R/v_c: the study's default for v, J2, D2min
 constexpr int kRingSlots = 9;              // interval / 8 apart: the newest and 8 older
+// The snapshot's header: sequence, step, strain and the stress and bar force in study units.
+void fill_header(Snapshot& s, std::uint64_t sequence, const pillar::Observables& o, const pillar::Params& p,
+                 render::Field field, bool running, double steps_per_second) {
+  const pillar::StudyUnits units(p);
+  s.sequence = sequence;
+  s.step = o.step;
+  s.time_s = o.time_s;
+  s.strain = o.strain;
+  s.stress_mgmu_per_D = o.stress_N_per_m / units.stress_N_per_m;
+  s.bar_force_mgmu = o.bar_force_N / units.force_N;
+  s.field = field;
+  s.running = running;
+  s.steps_per_second = steps_per_second;
+}
 }  // namespace
 
 SimWorker::SimWorker(QObject* parent) : QThread(parent) {
@@ -304,18 +318,8 @@ void SimWorker::publish_recorded(int k) {
   Snapshot& s = snapshots_.back();
   const pillar::WorldState& st = timeline_[k];
   const pillar::Params& p = st.params;
-  const pillar::StudyUnits units(p);
   pillar::World w(st);  // observe() needs a World; cheap next to drawing
-  const pillar::Observables o = w.observe();
-  s.sequence = ++sequence_;
-  s.step = st.step;
-  s.time_s = o.time_s;
-  s.strain = o.strain;
-  s.stress_mgmu_per_D = o.stress_N_per_m / units.stress_N_per_m;
-  s.bar_force_mgmu = o.bar_force_N / units.force_N;
-  s.field = field_;
-  s.running = playing_;
-  s.steps_per_second = 0;
+  fill_header(s, ++sequence_, w.observe(), p, field_, playing_, 0.0);
   const bool interval_field = render::field_needs_interval(field_) || field_ == render::Field::Speed;
   const pillar::WorldState* earlier = k > 0 ? &timeline_[k - 1] : nullptr;
   if (interval_field && earlier) {
@@ -346,17 +350,7 @@ void SimWorker::publish() {
   Snapshot& s = snapshots_.back();
   const pillar::Params& p = world_->params();
   const double D = p.diameter_large_m;
-  const pillar::StudyUnits units(p);
-  const pillar::Observables o = world_->observe();
-  s.sequence = ++sequence_;
-  s.step = o.step;
-  s.time_s = o.time_s;
-  s.strain = o.strain;
-  s.stress_mgmu_per_D = o.stress_N_per_m / units.stress_N_per_m;
-  s.bar_force_mgmu = o.bar_force_N / units.force_N;
-  s.field = field_;
-  s.running = playing_;
-  s.steps_per_second = steps_per_second_;
+  fill_header(s, ++sequence_, world_->observe(), p, field_, playing_, steps_per_second_);
   // The field on screen, and nothing else (force work only in force views, the affine fit only
   // for J2 and D2min). Interval fields use the ring: from one interval ago to the newest entry.
   pillar::WorldState now = world_->state();

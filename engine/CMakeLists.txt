@@ -29,3 +29,6 @@ add_library(pillar_engine STATIC
 target_include_directories(pillar_engine PUBLIC include PRIVATE src)
 target_link_libraries(pillar_engine PUBLIC Eigen3::Eigen PRIVATE hdf5::hdf5)
 target_compile_definitions(pillar_engine PRIVATE PILLAR_VERSION="${PROJECT_VERSION}")
+# sqrt never sees a negative argument in the engine; without errno it compiles to one
+# instruction instead of a checked call. Results are unchanged (IEEE sqrt either way).
+target_compile_options(pillar_engine PRIVATE -fno-math-errno)

@@ -9,35 +9,22 @@ namespace pillar {
 
 namespace {
 
-// Adds the shear-spring step and returns the capped tangential force for one contact.
-// u: shear displacement (in/out); (vtx, vty): tangential slip velocity; (nx, ny): normal.
-inline void shear_update(double& ux, double& uy, double vtx, double vty, double nx, double ny,
-                         double dt, double kt, double cap, double& ftx, double& fty) {
+// One Cundall-Strack step for a contact; returns F_t along the tangent t = z x n = (-ny, nx).
+// u: elastic shear displacement (in/out); (vtx, vty): tangential slip velocity; (nx, ny): normal.
+// In 2D "remove the normal part of u and restore its length" means: u becomes |u| t, signed by
+// the side of the tangent line u lies on. So one square root serves the rotation and the Coulomb
+// test (|F_t| = k_t |u|), with no division and no branch on sliding.
+inline double shear_update(double& ux, double& uy, double vtx, double vty, double nx, double ny,
+                           double dt, double kt, double cap_over_kt) {
   ux += vtx * dt;
   uy += vty * dt;
-  // Rotate u into the current tangent line: drop its normal part, restore its length.
-  const double un = ux * nx + uy * ny;
-  if (un != 0.0) {
-    const double len2_old = ux * ux + uy * uy;
-    ux -= un * nx;
-    uy -= un * ny;
-    const double len2_new = ux * ux + uy * uy;
-    if (len2_new > 0.0) {
-      const double k = std::sqrt(len2_old / len2_new);
-      ux *= k;
-      uy *= k;
-    }
-  }
-  ftx = -kt * ux;
-  fty = -kt * uy;
-  const double ft2 = ftx * ftx + fty * fty;
-  if (ft2 > cap * cap) {  // Coulomb slip: keep |F_t| = mu_g |F_n|
-    const double k = cap / std::sqrt(ft2);
-    ux *= k;
-    uy *= k;
-    ftx *= k;
-    fty *= k;
-  }
+  const double along_t = ny * -ux + nx * uy;  // u . t
+  // Coulomb slip: keep |F_t| = mu_g |F_n|, that is |u| <= mu_g F_n / k_t.
+  const double length = std::min(std::sqrt(ux * ux + uy * uy), cap_over_kt);
+  const double signed_u = along_t > 0.0 ? length : (along_t < 0.0 ? -length : 0.0);
+  ux = -signed_u * ny;
+  uy = signed_u * nx;
+  return -kt * signed_u;
 }
 
 template <bool kRadiusLever, bool kDamping>
@@ -45,6 +32,7 @@ void grain_grain(World::Impl& w) {
   GrainState& g = w.g;
   const Params& p = w.params;
   const double kn = p.k_n_N_per_m, kt = p.k_t_N_per_m(), mu = p.mu_grain, dt = p.dt_s;
+  const double mu_over_kt = mu / kt;
   const double gamma = p.normal_damping_N_s_per_m;
   double* __restrict fx = g.fx.data();
   double* __restrict fy = g.fy.data();
@@ -81,17 +69,17 @@ void grain_grain(World::Impl& w) {
     double fn = kn * delta;
     if constexpr (kDamping) fn = std::max(0.0, fn - gamma * vn);
     const double vtx = vrx - vn * nx, vty = vry - vn * ny;
-    double ftx, fty;
-    shear_update(c.ut_x, c.ut_y, vtx, vty, nx, ny, dt, kt, mu * fn, ftx, fty);
-    const double fxi = fn * nx + ftx, fyi = fn * ny + fty;
+    const double ft = shear_update(c.ut_x, c.ut_y, vtx, vty, nx, ny, dt, kt, mu_over_kt * fn);
+    // F on i = F_n n + F_t t, with t = (-ny, nx).
+    const double fxi = fn * nx - ft * ny, fyi = fn * ny + ft * nx;
     fx[i] += fxi;
     fy[i] += fyi;
     fx[j] -= fxi;
     fy[j] -= fyi;
-    // Torque on i: (-l_i n) x F_t; on j: (l_j n) x (-F_t). Equal for the study's lever arm.
-    const double n_cross_ft = nx * fty - ny * ftx;
-    tq[i] -= li * n_cross_ft;
-    tq[j] -= lj * n_cross_ft;
+    // Torque on i: (-l_i n) x (F_t t) = -l_i F_t; on j: (l_j n) x (-F_t t) = -l_j F_t. Equal for
+    // the study's lever arm.
+    tq[i] -= li * ft;
+    tq[j] -= lj * ft;
   }
   w.max_overlap = max_overlap;
 }

@@ -190,6 +190,8 @@ const std::vector<double>& World::fx() const { return impl_->g.fx; }
 const std::vector<double>& World::fy() const { return impl_->g.fy; }
 const std::vector<double>& World::radius() const { return impl_->g.radius; }
 
+int World::pair_list_size() const { return int(impl_->pairs.pairs().size()); }
+
 int World::contact_count() const {
   const GrainState& g = impl_->g;
   int count = 0;

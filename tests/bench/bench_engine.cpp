@@ -55,8 +55,9 @@ int main(int argc, char** argv) {
     const double seconds = bench::seconds_since(t0);
     const pillar::StepProfile& pr = flow.profile();
     const double per = 1e9 / (double(timed_steps + 200) * n);
-    std::fprintf(stderr, "N = %d stages (ns/grain-step): contacts %.2f, kick+drift %.2f, substrate+kick %.2f, neighbours %.2f (%ld rebuilds)\n",
-                 n, pr.contacts_s * per, pr.integrate_s * per, pr.substrate_s * per, pr.neighbour_s * per, pr.rebuilds);
+    std::fprintf(stderr, "N = %d stages (ns/grain-step): contacts %.2f, kick+drift %.2f, substrate+kick %.2f, neighbours %.2f (%ld rebuilds), %.2f listed pairs per grain\n",
+                 n, pr.contacts_s * per, pr.integrate_s * per, pr.substrate_s * per, pr.neighbour_s * per, pr.rebuilds,
+                 double(flow.pair_list_size()) / n);
     std::printf("%d,%.2f,%.3f,%.1f\n", n, 1e9 * seconds / (double(timed_steps) * n),
                 double(flow.contact_count()) / n, bench::peak_rss_mb());
     std::fflush(stdout);

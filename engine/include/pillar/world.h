@@ -57,6 +57,7 @@ class World {
   double width0_m() const;
   double height0_m() const;
   int contact_count() const;  // grain-grain pairs in contact
+  int pair_list_size() const;  // grain-grain pairs in the Verlet list (contact or within the skin)
   const StepProfile& profile() const;
 
   // Read access to the grain arrays (N), SI.

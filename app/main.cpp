@@ -3,16 +3,39 @@
 //   --play                         start compressing at once
 //   --field NAME                   species, v, j2, d2min, fn, ft, friction
 //   --screenshot FILE --after-steps K   grab the window once K steps have run, then quit
+// `pillarlab --headless <command> ...` is pillarlab-cli (run, render, ...): no display is opened.
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QSurfaceFormat>
 #include <QTimer>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+#include <filesystem>
+#include <unistd.h>
 
 #include "main_window.h"
 #include "pillar/errors.h"
 #include "scene_builder.h"
 
+namespace {
+// Replaces this process with pillarlab-cli from the same directory, before any Qt display code.
+int exec_headless(int argc, char** argv) {
+  const auto self = std::filesystem::read_symlink("/proc/self/exe");
+  const std::string cli = (self.parent_path() / "pillarlab-cli").string();
+  std::vector<char*> args{const_cast<char*>(cli.c_str())};
+  for (int k = 2; k < argc; ++k) args.push_back(argv[k]);
+  args.push_back(nullptr);
+  execv(cli.c_str(), args.data());
+  std::fprintf(stderr, "pillarlab --headless: cannot start %s (%s)\n", cli.c_str(), std::strerror(errno));
+  return 1;
+}
+}  // namespace
+
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--headless") return exec_headless(argc, argv);
   QSurfaceFormat format;  // before QApplication (design.md)
   format.setVersion(3, 3);
   format.setProfile(QSurfaceFormat::CoreProfile);

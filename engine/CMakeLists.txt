@@ -5,6 +5,7 @@ add_library(pillar_engine STATIC
   src/packing_system.cpp
   src/packing_generate.cpp
   src/pair_list.cpp
+  src/thread_pool.cpp
   src/contact_forces.cpp
   src/substrate.cpp
   src/world_step.cpp
@@ -27,7 +28,7 @@ add_library(pillar_engine STATIC
   src/measure_crossover.cpp
 )
 target_include_directories(pillar_engine PUBLIC include PRIVATE src)
-target_link_libraries(pillar_engine PUBLIC Eigen3::Eigen PRIVATE hdf5::hdf5)
+target_link_libraries(pillar_engine PUBLIC Eigen3::Eigen PRIVATE hdf5::hdf5 Threads::Threads)
 target_compile_definitions(pillar_engine PRIVATE PILLAR_VERSION="${PROJECT_VERSION}")
 # sqrt never sees a negative argument in the engine; without errno it compiles to one
 # instruction instead of a checked call. Results are unchanged (IEEE sqrt either way).

@@ -24,6 +24,7 @@ pillar_add_test(tst_packing fast)
 pillar_add_test(tst_determinism fast)
 pillar_add_test(tst_trajectory fast)
 pillar_add_test(tst_watchdog fast)
+pillar_add_test(tst_stability slow)
 pillar_add_test(tst_cli fast)
 pillar_add_test(tst_measure_affine fast)
 pillar_add_test(tst_measure_stats fast)
@@ -70,3 +71,8 @@ if(PILLAR_SANITIZE)
   # for this one test; AddressSanitizer's other checks and UBSan stay on.
   set_tests_properties(tst_main_window PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
+
+# `pillarlab --headless ...` is pillarlab-cli, with no display at all.
+add_test(NAME headless_alias COMMAND env -u DISPLAY -u WAYLAND_DISPLAY $<TARGET_FILE:pillarlab>
+  --headless pack --n 100 --seed 1 --out ${CMAKE_CURRENT_BINARY_DIR}/headless_alias_pack.h5 --quiet)
+set_tests_properties(headless_alias PROPERTIES LABELS fast TIMEOUT 120)

@@ -40,8 +40,16 @@ std::string strain_text(double e) {
   return buf;
 }
 
-pillar::Packing make_packing(const pillar::Params& p, bool quiet) {
+// --threads: 0 (default) means all cores; results never depend on it.
+int thread_count(const Args& args) {
+  const double t = args.number("threads", 0);
+  if (!(t >= 0 && t <= 64 && t == std::floor(t))) throw UsageError("--threads must be a whole number from 0 (all cores) to 64");
+  return int(t);
+}
+
+pillar::Packing make_packing(const pillar::Params& p, bool quiet, int threads) {
   pillar::PackingOptions opt;
+  opt.threads = threads;
   opt.n = p.n_grains;
   opt.seed = p.seed;
   opt.small_over_large = p.diameter_small_m / p.diameter_large_m;
@@ -139,20 +147,22 @@ trajectory (H5MD layout) and a stress-strain table (CSV).
   --movie <file.mp4>      also render an H.264 movie while simulating, one picture per frame
   --field <name>          the movie's colouring: species, v (default), fn, ft, friction
   --fps <n>               the movie's frame rate (default 25)
+  --threads <t>           threads for the packing and the step (default 0: all cores); the
+                          results are the same, bit for bit, for any count
   --quiet                 no progress bar or summary
   --help                  this text
 
 Model parameters (SI; the study's values are the defaults):
 )";
 
-const char* kResumeHelp = R"(usage: pillarlab-cli resume <run.h5> --strain <e> [--quiet]
+const char* kResumeHelp = R"(usage: pillarlab-cli resume <run.h5> --strain <e> [--threads <t>] [--quiet]
 
 Continues a run from the last complete frame of its trajectory, with the contact history
 restored, appending to the same file and rewriting its stress-strain table. The result is the
 same, bit for bit, as a run that was never interrupted.
 )";
 
-const char* kPackHelp = R"(usage: pillarlab-cli pack --n <N> --seed <s> --out <packing.h5> [--quiet]
+const char* kPackHelp = R"(usage: pillarlab-cli pack --n <N> --seed <s> --out <packing.h5> [--threads <t>] [--quiet]
 
 Generates the jammed packing of N grains (O'Hern protocol, model.md section 2) and saves the
 pillar, to start several runs from one packing with 'run --packing'.
@@ -166,7 +176,7 @@ int run_command(const std::vector<std::string>& words) {
     std::cout << kRunHelp << param_help();
     return 0;
   }
-  args.check_known({"out", "csv", "packing", "strain", "every", "samples-per-frame", "movie", "field", "fps", "preset"}, true);
+  args.check_known({"out", "csv", "packing", "strain", "every", "samples-per-frame", "movie", "field", "fps", "preset", "threads"}, true);
   pillar::Params params;
   if (auto file = args.get("preset")) {  // a preset first; options given as well override it
     std::ifstream in(*file);
@@ -196,10 +206,11 @@ int run_command(const std::vector<std::string>& words) {
     pillar::validate(params);
   } else {
     pillar::validate(params);  // before minutes of packing work
-    packing = make_packing(params, quiet);
+    packing = make_packing(params, quiet, thread_count(args));
   }
   for (const std::string& w : pillar::warnings(params)) std::cerr << "warning: " << w << "\n";
   pillar::World world(params, packing);
+  world.set_threads(thread_count(args));
   pillar::TrajectoryWriter out(out_path, world);
   const auto plan = pillar::RunPlan::make(params, world.height0_m(), strain, every, per_frame);
   out.set_setting("frame_interval_steps", plan.frame_interval);
@@ -227,7 +238,7 @@ int resume_command(const std::vector<std::string>& words) {
     std::cout << kResumeHelp;
     return 0;
   }
-  args.check_known({"strain", "csv"}, false);
+  args.check_known({"strain", "csv", "threads"}, false);
   if (args.positional().size() != 1) throw UsageError("resume takes one trajectory file (see --help)");
   if (!args.has("strain")) throw UsageError("resume needs --strain, the new target strain");
   const std::string path = args.positional()[0];
@@ -247,6 +258,7 @@ int resume_command(const std::vector<std::string>& words) {
       if (o.step <= state.step) previous.push_back(o);
   }
   pillar::World world(state);
+  world.set_threads(thread_count(args));
   const double strain = args.number("strain", 0);
   plan.end_step = pillar::RunPlan::steps_for_strain(world.params(), world.height0_m(), strain);
   if (plan.end_step <= world.step_count()) {
@@ -268,12 +280,12 @@ int pack_command(const std::vector<std::string>& words) {
     std::cout << kPackHelp;
     return 0;
   }
-  args.check_known({"out", "n", "seed"}, false);
+  args.check_known({"out", "n", "seed", "threads"}, false);
   pillar::Params params;
   args.apply_params(params);
   pillar::validate(params);
   const std::string out = args.get("out").value_or("packing.h5");
-  pillar::write_packing(out, make_packing(params, args.flag("quiet")));
+  pillar::write_packing(out, make_packing(params, args.flag("quiet"), thread_count(args)));
   return 0;
 }
 

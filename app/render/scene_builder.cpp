@@ -22,6 +22,8 @@ std::optional<Field> field_from_name(const QString& name) {
 
 QStringList field_names() { return {"species", "v", "j2", "d2min", "fn", "ft", "friction"}; }
 bool field_needs_interval(Field f) { return f == Field::J2 || f == Field::D2min; }
+bool field_needs_forces(Field f) { return f == Field::Fn || f == Field::Ft || f == Field::Friction; }
+
 bool field_prefers_log(Field f) { return f == Field::D2min; }
 
 Scene build_scene(const pillar::WorldState& s, const pillar::WorldState* later, Field field, bool chains) {

@@ -16,6 +16,7 @@ std::optional<Field> field_from_name(const QString& name);  // species, v, j2, d
 QStringList field_names();
 bool field_needs_interval(Field f);  // J2 and D2min need a later frame
 bool field_prefers_log(Field f);
+bool field_needs_forces(Field f);    // Fn, Ft and friction need the shear history
 
 // `later` is the frame one interval on (for J2, D2min and the mean speed); without it the speed
 // is the instantaneous |v|. `chains`: also fill the force-chain segments.

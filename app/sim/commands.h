@@ -24,7 +24,7 @@ struct SetField {
   bool chains = false;
 };
 struct SetInspector {
-  bool wanted = false;  // the inspector needs positions one interval earlier
+  int grain = -1;  // the selected grain, or -1: its contacts and the earlier positions are sent
 };
 struct ShowFrame {
   int index = -1;  // a recorded frame of the timeline; -1: the live run

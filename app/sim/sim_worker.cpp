@@ -23,6 +23,25 @@ void place_grains(render::Scene& scene, const pillar::WorldState& s) {
     scene.xy[2 * i + 1] = float(s.y_m[i] / D);
   }
 }
+// The selected grain's contacts and forces, converted to the study's units.
+InspectedGrain inspect(const pillar::WorldState& s, int grain) {
+  InspectedGrain out;
+  if (grain < 0 || grain >= int(s.x_m.size())) return out;
+  const pillar::StudyUnits units(s.params);
+  const auto c = pillar::measure::grain_contacts(s, grain);
+  out.grain = grain;
+  for (const auto& k : c.contacts)
+    out.contacts.push_back({k.partner, k.fn_N / units.force_N, k.ft_N / units.force_N, k.sliding});
+  out.contact_fx_mgmu = c.contact_fx_N / units.force_N;
+  out.contact_fy_mgmu = c.contact_fy_N / units.force_N;
+  out.substrate_fx_mgmu = c.substrate_fx_N / units.force_N;
+  out.substrate_fy_mgmu = c.substrate_fy_N / units.force_N;
+  out.stuck = c.stuck;
+  out.speed_vc = std::hypot(s.vx_m_per_s[grain], s.vy_m_per_s[grain]) / units.velocity_m_per_s;
+  out.omega_vc_per_R = s.omega_rad_per_s[grain] * (0.5 * units.length_m) / units.velocity_m_per_s;
+  return out;
+}
+
 constexpr double kIntervalTau = 2.0 / 15;  // R/v_c: the study's default for v, J2, D2min
 constexpr int kRingSlots = 9;              // interval / 8 apart: the newest and 8 older
 // The snapshot's header: sequence, step, strain and the stress and bar force in study units.
@@ -73,6 +92,7 @@ void SimWorker::start_run(const pillar::Params& p) {
     emit packing_progress(1.0, "packing ready");
   }
   world_ = std::make_unique<pillar::World>(p, packing_);
+  world_->set_threads(0);  // all cores from 4000 grains on; the trajectory does not depend on it
   {
     std::lock_guard<std::mutex> lock(params_mutex_);
     params_ = p;
@@ -145,6 +165,7 @@ void SimWorker::open(const std::string& path) {
   std::vector<pillar::WorldState> frames;
   for (size_t k = 0; k < steps.size(); k += stride) frames.push_back(in.state(std::int64_t(k)));
   world_ = std::make_unique<pillar::World>(frames.back());
+  world_->set_threads(0);
   packing_ = pillar::packing_from_state(frames.front());  // Reset restarts from the first frame
   {
     std::lock_guard<std::mutex> lock(params_mutex_);
@@ -160,6 +181,15 @@ void SimWorker::open(const std::string& path) {
   QVector<Sample> samples;
   for (const auto& o : in.samples())
     samples.push_back({o.strain, o.stress_N_per_m / units.stress_N_per_m, o.bar_force_N / units.force_N, NAN});
+  // kappa between consecutive kept frames (model.md §4), on the sample nearest to the later one.
+  for (size_t k = 1; k < timeline_.size() && !samples.isEmpty(); ++k) {
+    const pillar::WorldState& f = timeline_[k];
+    const double strain = (f.bar_top_y0_m - pillar::measure::bar_top_y_m(f)) / f.height0_m;
+    auto nearest = std::min_element(samples.begin(), samples.end(), [&](const Sample& a, const Sample& b) {
+      return std::abs(a.strain - strain) < std::abs(b.strain - strain);
+    });
+    nearest->kappa = pillar::measure::substrate_dissipation_fraction(timeline_[k - 1], timeline_[k]);
+  }
   emit samples_ready(samples);
   emit_timeline();
   emit shown_frame_changed(shown_);
@@ -276,7 +306,8 @@ void SimWorker::apply(Command& c) {
       field_ = f->field;
       chains_ = f->chains;
     } else if (auto* in = std::get_if<SetInspector>(&c)) {
-      inspector_ = in->wanted;
+      inspector_ = in->grain >= 0;
+      inspected_grain_ = in->grain;
     }
   } catch (const pillar::BlowUpError& e) {
     playing_ = false;
@@ -329,6 +360,7 @@ void SimWorker::publish_recorded(int k) {
     s.scene = render::build_scene(st, nullptr, field_, chains_);
   }
   s.interval_R_over_vc = double(timeline_spacing_) * p.dt_s / pillar::measure::interval_s(p, 1.0);
+  s.inspected = inspect(st, inspected_grain_);
   s.xy_before.clear();
   if (inspector_ && earlier) {
     const double D = p.diameter_large_m;
@@ -353,11 +385,14 @@ void SimWorker::publish() {
   fill_header(s, ++sequence_, world_->observe(), p, field_, playing_, steps_per_second_);
   // The field on screen, and nothing else (force work only in force views, the affine fit only
   // for J2 and D2min). Interval fields use the ring: from one interval ago to the newest entry.
-  pillar::WorldState now = world_->state();
+  // Reused between publishes; the shear history only where forces are drawn or inspected.
+  pillar::WorldState& now = publish_state_;
+  world_->copy_state_into(now, render::field_needs_forces(field_) || chains_ || inspected_grain_ >= 0);
   const bool interval_field = render::field_needs_interval(field_);
   const std::vector<double>* before = positions_before();
   if (interval_field && before) {
-    pillar::WorldState earlier = now;
+    pillar::WorldState& earlier = publish_earlier_;
+    earlier = now;  // vector assignment reuses earlier's memory
     earlier.x_m = ring_x_.front();
     earlier.y_m = ring_y_.front();
     earlier.step = ring_step_.front();
@@ -374,6 +409,7 @@ void SimWorker::publish() {
     if (interval_field) std::fill(s.scene.value.begin(), s.scene.value.end(), NAN);  // not yet
   }
   s.interval_R_over_vc = kIntervalTau;
+  s.inspected = inspect(now, inspected_grain_);
   s.xy_before.clear();
   if (inspector_ && before) {
     s.xy_before.resize(2 * size_t(world_->size()));

@@ -84,6 +84,8 @@ class SimWorker : public QThread {
   mutable std::mutex params_mutex_;
   render::Field field_ = render::Field::Speed;
   bool chains_ = false, inspector_ = false;
+  int inspected_grain_ = -1;
+  pillar::WorldState publish_state_, publish_earlier_;  // scratch of publish(), kept for its memory
   // Positions every interval/8 steps, for J2, D2min, mean speed and kappa one interval back.
   std::vector<std::vector<double>> ring_x_, ring_y_;
   std::vector<std::int64_t> ring_step_;

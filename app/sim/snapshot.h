@@ -9,6 +9,21 @@
 
 namespace sim {
 
+// The inspector's grain: its contacts and forces in the study's units (m g mu, v_c, R).
+struct InspectedGrain {
+  struct Contact {
+    int partner;  // grain index, or pillar::measure::kTopBar / kBottomBar
+    double fn_mgmu, ft_mgmu;
+    bool sliding;
+  };
+  int grain = -1;  // -1: none
+  std::vector<Contact> contacts;
+  double contact_fx_mgmu = 0, contact_fy_mgmu = 0;
+  double substrate_fx_mgmu = 0, substrate_fy_mgmu = 0;
+  bool stuck = false;
+  double speed_vc = 0, omega_vc_per_R = 0;
+};
+
 struct Snapshot {
   std::uint64_t sequence = 0;  // 0: nothing yet
   std::int64_t step = 0;
@@ -18,6 +33,7 @@ struct Snapshot {
   render::Scene scene;              // positions and radii in D, value, bars, chains
   std::vector<float> xy_before;     // (N x 2) positions one interval earlier (D), or empty
   double interval_R_over_vc = 0;    // the interval of xy_before and of J2 / D2min / mean speed
+  InspectedGrain inspected;         // filled only while a grain is selected
   bool running = false;
   double steps_per_second = 0;
 };

@@ -3,8 +3,40 @@
 #include <cmath>
 
 #include "affine_local.h"
+#include "pillar/measure.h"
 
 namespace ui {
+
+namespace {
+QString partner_name(int partner) {
+  if (partner == pillar::measure::kTopBar) return "top bar";
+  if (partner == pillar::measure::kBottomBar) return "bottom bar";
+  return QString("grain %1").arg(partner);
+}
+}  // namespace
+
+// The grain's contacts (F_n, F_t, sliding at the Coulomb limit) and what the substrate does.
+QString InspectorPanel::contacts_text(const sim::InspectedGrain& g, int grain) {
+  if (g.grain != grain) return "<br><i>contacts: waiting for the engine</i><br>";
+  QString t = QString("<br><b>Forces</b> (m g &mu;)<br>speed %1 v<sub>c</sub>, &omega; %2 v<sub>c</sub>/R<br>")
+                  .arg(g.speed_vc, 0, 'g', 3).arg(g.omega_vc_per_R, 0, 'g', 3);
+  if (g.contacts.empty()) {
+    t += "no contacts<br>";
+  } else {
+    t += QString("%1 contact%2:<table cellspacing=4><tr><th align=left>with</th><th>F<sub>n</sub></th>"
+                 "<th>F<sub>t</sub></th><th></th></tr>").arg(g.contacts.size()).arg(g.contacts.size() == 1 ? "" : "s");
+    for (const auto& c : g.contacts)
+      t += QString("<tr><td>%1</td><td align=right>%2</td><td align=right>%3</td><td>%4</td></tr>")
+               .arg(partner_name(c.partner)).arg(c.fn_mgmu, 0, 'f', 3).arg(c.ft_mgmu, 0, 'f', 3)
+               .arg(c.sliding ? "sliding" : "");
+    t += "</table>";
+  }
+  t += QString("sum of contact forces (%1, %2)<br>substrate friction (%3, %4): %5<br>")
+           .arg(g.contact_fx_mgmu, 0, 'f', 3).arg(g.contact_fy_mgmu, 0, 'f', 3)
+           .arg(g.substrate_fx_mgmu, 0, 'f', 3).arg(g.substrate_fy_mgmu, 0, 'f', 3)
+           .arg(g.stuck ? "stuck (the contact force is below m g &mu;)" : "sliding or free");
+  return t;
+}
 
 InspectorPanel::InspectorPanel(QWidget* parent) : QLabel(parent) {
   setAlignment(Qt::AlignTop | Qt::AlignLeft);
@@ -37,6 +69,7 @@ void InspectorPanel::show_grain(const sim::Snapshot* s, int grain, const QString
   } else {
     text += "<br>The affine fit needs one interval of motion (run a little), and at least 3 non-collinear neighbours.<br>";
   }
+  text += contacts_text(s->inspected, grain);
   if (!field_label.isEmpty()) text += QString("<br>%1: %2").arg(field_label.toHtmlEscaped()).arg(value, 0, 'g', 4);
   setText(text);
 }

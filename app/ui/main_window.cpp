@@ -62,11 +62,11 @@ MainWindow::MainWindow(const pillar::Params& initial, QWidget* parent) : QMainWi
   plots_ = new PlotPanel;
   parameters_ = new ParameterPanel;
   inspector_ = new InspectorPanel;
-  auto* tabs = new QTabWidget;
+  auto* tabs = panels_tabs_ = new QTabWidget;
   tabs->addTab(plots_, "Plots");
   tabs->addTab(parameters_, "Parameters");
   tabs->addTab(inspector_, "Inspector");
-  auto* dock = new QDockWidget("Panels", this);
+  auto* dock = panels_dock_ = new QDockWidget("Panels", this);
   dock->setObjectName("panels");
   dock->setWidget(tabs);
   dock->setMinimumWidth(380);
@@ -144,7 +144,7 @@ MainWindow::MainWindow(const pillar::Params& initial, QWidget* parent) : QMainWi
     else QMessageBox::warning(this, "Save run", "Could not save " + path + ":\n" + error);
   });
   connect(viewport_, &ViewportWidget::grain_selected, this, [this, tabs](int i) {
-    worker_->post(sim::SetInspector{i >= 0});
+    worker_->post(sim::SetInspector{i});
     if (i >= 0) tabs->setCurrentWidget(inspector_);
     update_status();
   });
@@ -306,18 +306,29 @@ void MainWindow::build_menus() {
   presentation_ = view->addAction("Presentation mode");
   presentation_->setCheckable(true);
   presentation_->setShortcut(Qt::Key_F11);
-  connect(presentation_, &QAction::toggled, this, [this](bool on) {
-    QFont f = QApplication::font();
-    f.setPointSizeF(on ? 16 : 10);
-    QApplication::setFont(f);
-    on ? showFullScreen() : showNormal();
-  });
+  connect(presentation_, &QAction::toggled, this, &MainWindow::set_presentation);
   QMenu* help = menuBar()->addMenu("&Help");
   help->addAction("About PillarLab", this, [this] {
     QMessageBox::about(this, "PillarLab",
                        "PillarLab: quasistatic compression of a 2D granular pillar (Li et al., PRE 91, 062212, 2015).\n"
                        "Space plays/pauses, S steps, Ctrl+R resets, F fits; wheel zooms, right-drag pans, "
                        "double-click inspects a grain.");
+  });
+}
+
+// For a lecture hall: full screen, large fonts, and the pillar and its stress-strain curve side
+// by side in two equal halves (the curve tab in front, the other tabs one click away).
+void MainWindow::set_presentation(bool on) {
+  QFont f = QApplication::font();
+  f.setPointSizeF(on ? 16 : 10);
+  QApplication::setFont(f);
+  on ? showFullScreen() : showNormal();
+  panels_dock_->show();
+  panels_dock_->setFloating(false);
+  if (on) panels_tabs_->setCurrentWidget(plots_);
+  // After the window has its new size, split it: half for the view, half for the curves.
+  QTimer::singleShot(0, this, [this, on] {
+    resizeDocks({panels_dock_}, {on ? width() / 2 : 420}, Qt::Horizontal);
   });
 }
 

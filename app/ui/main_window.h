@@ -14,6 +14,8 @@ class QLabel;
 class QProgressBar;
 class QSlider;
 class QPushButton;
+class QDockWidget;
+class QTabWidget;
 
 namespace ui {
 
@@ -45,12 +47,15 @@ class MainWindow : public QMainWindow {
   void build_toolbar();
   void build_menus();
   void update_status();
+  void set_presentation(bool on);
 
   sim::SimWorker* worker_;
   ViewportWidget* viewport_;
   PlotPanel* plots_;
   ParameterPanel* parameters_;
   InspectorPanel* inspector_;
+  QDockWidget* panels_dock_;
+  QTabWidget* panels_tabs_;
   QAction *play_, *presentation_;
   QComboBox *field_box_, *colormap_box_;
   QCheckBox *log_box_, *chains_box_, *fixed_box_;

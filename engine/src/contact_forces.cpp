@@ -27,24 +27,25 @@ inline double shear_update(double& ux, double& uy, double vtx, double vty, doubl
   return -kt * signed_u;
 }
 
-template <bool kRadiusLever, bool kDamping>
-void grain_grain(World::Impl& w) {
-  GrainState& g = w.g;
-  const Params& p = w.params;
-  const double kn = p.k_n_N_per_m, kt = p.k_t_N_per_m(), mu = p.mu_grain, dt = p.dt_s;
-  const double mu_over_kt = mu / kt;
-  const double gamma = p.normal_damping_N_s_per_m;
-  double* __restrict fx = g.fx.data();
-  double* __restrict fy = g.fy.data();
-  double* __restrict tq = g.torque.data();
-  const double* __restrict x = g.x.data();
-  const double* __restrict y = g.y.data();
-  const double* __restrict vx = g.vx.data();
-  const double* __restrict vy = g.vy.data();
-  const double* __restrict om = g.omega.data();
-  const double* __restrict rad = g.radius.data();
-  double max_overlap = w.max_overlap;
-  for (Pair& c : w.pairs.pairs()) {
+// The contact law of one pair (model.md §3), with its shear history in the pair. Returns false
+// (and drops the history) when the pair is not in contact; otherwise its PairForce.
+
+struct ContactLaw {
+  double kn, kt, mu_over_kt, dt, gamma;
+  const double* __restrict x;
+  const double* __restrict y;
+  const double* __restrict vx;
+  const double* __restrict vy;
+  const double* __restrict om;
+  const double* __restrict rad;
+
+  explicit ContactLaw(const World::Impl& w)
+      : kn(w.params.k_n_N_per_m), kt(w.params.k_t_N_per_m()), mu_over_kt(w.params.mu_grain / kt),
+        dt(w.params.dt_s), gamma(w.params.normal_damping_N_s_per_m), x(w.g.x.data()), y(w.g.y.data()),
+        vx(w.g.vx.data()), vy(w.g.vy.data()), om(w.g.omega.data()), rad(w.g.radius.data()) {}
+
+  template <bool kRadiusLever, bool kDamping>
+  inline bool apply(Pair& c, double& max_overlap, PairForce& out) const {
     const int i = c.i, j = c.j;
     const double dx = x[i] - x[j], dy = y[i] - y[j];
     const double rsum = rad[i] + rad[j];
@@ -52,7 +53,7 @@ void grain_grain(World::Impl& w) {
     if (r2 >= rsum * rsum) {  // no contact: the history dies with it
       c.ut_x = 0.0;
       c.ut_y = 0.0;
-      continue;
+      return false;
     }
     const double r = std::sqrt(r2), inv_r = 1.0 / r;
     const double nx = dx * inv_r, ny = dy * inv_r;
@@ -70,18 +71,88 @@ void grain_grain(World::Impl& w) {
     if constexpr (kDamping) fn = std::max(0.0, fn - gamma * vn);
     const double vtx = vrx - vn * nx, vty = vry - vn * ny;
     const double ft = shear_update(c.ut_x, c.ut_y, vtx, vty, nx, ny, dt, kt, mu_over_kt * fn);
-    // F on i = F_n n + F_t t, with t = (-ny, nx).
-    const double fxi = fn * nx - ft * ny, fyi = fn * ny + ft * nx;
-    fx[i] += fxi;
-    fy[i] += fyi;
-    fx[j] -= fxi;
-    fy[j] -= fyi;
-    // Torque on i: (-l_i n) x (F_t t) = -l_i F_t; on j: (l_j n) x (-F_t t) = -l_j F_t. Equal for
-    // the study's lever arm.
-    tq[i] -= li * ft;
-    tq[j] -= lj * ft;
+    // F on i = F_n n + F_t t, with t = (-ny, nx). Torque on i: (-l_i n) x (F_t t) = -l_i F_t;
+    // on j: (l_j n) x (-F_t t) = -l_j F_t. Equal for the study's lever arm.
+    out = {fn * nx - ft * ny, fn * ny + ft * nx, li * ft, lj * ft};
+    return true;
+  }
+};
+
+// One thread: the pairs in list order, each force scattered to its two grains at once.
+template <bool kRadiusLever, bool kDamping>
+void grain_grain(World::Impl& w) {
+  GrainState& g = w.g;
+  const ContactLaw law(w);
+  double* __restrict fx = g.fx.data();
+  double* __restrict fy = g.fy.data();
+  double* __restrict tq = g.torque.data();
+  double max_overlap = w.max_overlap;
+  PairForce f;
+  for (Pair& c : w.pairs.pairs()) {
+    if (!law.apply<kRadiusLever, kDamping>(c, max_overlap, f)) continue;
+    fx[c.i] += f.fx;
+    fy[c.i] += f.fy;
+    fx[c.j] -= f.fx;
+    fy[c.j] -= f.fy;
+    tq[c.i] -= f.torque_i;
+    tq[c.j] -= f.torque_j;
   }
   w.max_overlap = max_overlap;
+}
+
+// Several threads: pass 1 evaluates the pairs in parallel slices into per-pair forces; pass 2
+// gives each grain the sum of its pairs' forces in pair order. The additions are the serial
+// loop's, in its order, so the results are the same bits for any thread count.
+template <bool kRadiusLever, bool kDamping>
+void grain_grain_threaded(World::Impl& w) {
+  GrainState& g = w.g;
+  const ContactLaw law(w);
+  std::vector<Pair>& pairs = w.pairs.pairs();
+  ThreadedScratch& t = w.threaded;
+  t.force.resize(pairs.size());
+  t.touching.resize(pairs.size());
+  const int slices = w.pool->size();
+  t.slice_overlap.assign(size_t(slices), w.max_overlap);
+  w.pool->run([&](int s) {
+    const size_t k0 = pairs.size() * size_t(s) / size_t(slices), k1 = pairs.size() * size_t(s + 1) / size_t(slices);
+    double max_overlap = t.slice_overlap[s];
+    for (size_t k = k0; k < k1; ++k)
+      t.touching[k] = law.apply<kRadiusLever, kDamping>(pairs[k], max_overlap, t.force[k]);
+    t.slice_overlap[s] = max_overlap;
+  });
+  for (double m : t.slice_overlap) w.max_overlap = std::max(w.max_overlap, m);
+  if (!w.incidence_valid) {
+    w.incidence.build(g.size(), pairs.size(), [&](size_t k, int& i, int& j) {
+      i = pairs[k].i;
+      j = pairs[k].j;
+    });
+    w.incidence_valid = true;
+  }
+  const Incidence& inc = w.incidence;
+  w.pool->run([&](int s) {
+    const int n = g.size();
+    const int i0 = int(std::int64_t(n) * s / slices), i1 = int(std::int64_t(n) * (s + 1) / slices);
+    for (int i = i0; i < i1; ++i) {
+      double sx = 0.0, sy = 0.0, st = 0.0;
+      for (int a = inc.start[i]; a < inc.start[i + 1]; ++a) {
+        const int code = inc.entries[a], k = code >> 1;
+        if (!t.touching[k]) continue;
+        const PairForce& f = t.force[k];
+        if (code & 1) {
+          sx -= f.fx;
+          sy -= f.fy;
+          st -= f.torque_j;
+        } else {
+          sx += f.fx;
+          sy += f.fy;
+          st -= f.torque_i;
+        }
+      }
+      g.fx[i] = sx;
+      g.fy[i] = sy;
+      g.torque[i] = st;
+    }
+  });
 }
 
 // A bar is a grain of infinite radius (doubled stiffness); side = +1 for the top bar (above the
@@ -125,15 +196,22 @@ double grain_bar(World::Impl& w, const std::vector<int>& near, double bar_y, int
 }  // namespace
 
 void World::Impl::contact_forces() {
-  std::fill(g.fx.begin(), g.fx.end(), 0.0);
-  std::fill(g.fy.begin(), g.fy.end(), 0.0);
-  std::fill(g.torque.begin(), g.torque.end(), 0.0);
   const bool radius_lever = params.lever_arm == LeverArm::Radius;
   const bool damping = params.normal_damping_N_s_per_m > 0;
-  if (radius_lever)
-    damping ? grain_grain<true, true>(*this) : grain_grain<true, false>(*this);
-  else
-    damping ? grain_grain<false, true>(*this) : grain_grain<false, false>(*this);
+  if (threaded_step()) {  // writes every grain's sums itself
+    if (radius_lever)
+      damping ? grain_grain_threaded<true, true>(*this) : grain_grain_threaded<true, false>(*this);
+    else
+      damping ? grain_grain_threaded<false, true>(*this) : grain_grain_threaded<false, false>(*this);
+  } else {
+    std::fill(g.fx.begin(), g.fx.end(), 0.0);
+    std::fill(g.fy.begin(), g.fy.end(), 0.0);
+    std::fill(g.torque.begin(), g.torque.end(), 0.0);
+    if (radius_lever)
+      damping ? grain_grain<true, true>(*this) : grain_grain<true, false>(*this);
+    else
+      damping ? grain_grain<false, true>(*this) : grain_grain<false, false>(*this);
+  }
   if (bars_active) {
     bar_force = grain_bar(*this, near_top, bar_top_y, +1, g.ut_top);
     grain_bar(*this, near_bottom, bar_bottom_y, -1, g.ut_bottom);

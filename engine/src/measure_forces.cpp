@@ -69,4 +69,52 @@ GrainForces grain_forces(const WorldState& s) {
   return g;
 }
 
+GrainContacts grain_contacts(const WorldState& s, int i) {
+  GrainContacts out;
+  const int n = int(s.x_m.size());
+  if (i < 0 || i >= n) return out;
+  const Params& p = s.params;
+  const double kn = p.k_n_N_per_m, kt = p.k_t_N_per_m(), mu = p.mu_grain;
+  auto add = [&](int partner, double fn, double ft, double nx, double ny) {
+    // At the limit the engine keeps |F_t| = mu F_n up to round-off.
+    out.contacts.push_back({partner, fn, ft, std::abs(ft) >= mu * fn * (1 - 1e-9) && fn > 0});
+    out.contact_fx_N += fn * nx - ft * ny;
+    out.contact_fy_N += fn * ny + ft * nx;
+  };
+  for (int j = 0; j < n; ++j) {
+    if (j == i) continue;
+    const double dx = s.x_m[i] - s.x_m[j], dy = s.y_m[i] - s.y_m[j];
+    const double reach = s.radius_m[i] + s.radius_m[j];
+    if (std::abs(dx) >= reach || std::abs(dy) >= reach) continue;
+    const double r = std::hypot(dx, dy), delta = reach - r;
+    if (delta <= 0) continue;
+    const double nx = dx / r, ny = dy / r;
+    // History is stored for (min, max) with n from the larger index to the smaller one's side.
+    const int a = std::min(i, j), b = std::max(i, j);
+    double ux = 0, uy = 0;
+    for (const ContactRecord& c : s.contacts)
+      if (c.i == a && c.j == b) {
+        ux = c.ut_x;
+        uy = c.ut_y;
+        break;
+      }
+    // u is the pair's history seen from its i (= a); the force on a is -k_t u, on b +k_t u.
+    const double sign = (i == a) ? 1.0 : -1.0;
+    const double ftx = -sign * kt * ux, fty = -sign * kt * uy;
+    add(j, kn * delta, -ny * ftx + nx * fty, nx, ny);
+  }
+  const double top = bar_top_y_m(s), bottom = s.bar_bottom_y_m;
+  const double d_top = s.radius_m[i] - (top - s.y_m[i]);
+  const double d_bottom = s.radius_m[i] - (s.y_m[i] - bottom);
+  // Bars: n points from the bar to the grain; t = z x n.
+  if (d_top > 0) add(kTopBar, 2 * kn * d_top, -2 * kt * s.ut_top_m[i], 0.0, -1.0);     // t = (1, 0)
+  if (d_bottom > 0) add(kBottomBar, 2 * kn * d_bottom, 2 * kt * s.ut_bottom_m[i], 0.0, 1.0);  // t = (-1, 0)
+  if (!s.fx_N.empty()) {
+    out.substrate_fx_N = s.fx_N[i] - out.contact_fx_N;
+    out.substrate_fy_N = s.fy_N[i] - out.contact_fy_N;
+    out.stuck = s.vx_m_per_s[i] == 0.0 && s.vy_m_per_s[i] == 0.0 && s.fx_N[i] == 0.0 && s.fy_N[i] == 0.0;
+  }
+  return out;
+}
+
 }  // namespace pillar::measure

@@ -23,11 +23,22 @@ struct Trial {
   double pressure;
 };
 
-// Minimises and returns the pressure at the minimum.
-double relax(PackingSystem& s, double tol, int& count) {
-  s.minimise(tol);
+// Minimises and returns the pressure at the minimum. (our choice, within the coarse-to-fine
+// search of model.md §2.5) States far above jamming are only waypoints of the search: they are
+// minimised to a looser tolerance first, and only a state whose pressure then lies below
+// `precise_below` is minimised on to the study's tolerance. The states that decide the end
+// condition (p just above and below the target, 1e-5 apart) are always in that second group.
+double relax(PackingSystem& s, const PackingOptions& opt, int& count, long* iterations = nullptr) {
+  constexpr double kWaypointTolerance = 1e-7;   // relative energy change per iteration
+  constexpr double kPreciseBelow = 1e-3;       // eps/D^2, seven decades above the target
   std::vector<double> fx, fy;
+  long it = s.minimise(std::max(kWaypointTolerance, opt.energy_tolerance));
   s.compute(fx, fy);
+  if (s.pressure() < kPreciseBelow && opt.energy_tolerance < kWaypointTolerance) {
+    it += s.minimise(opt.energy_tolerance);
+    s.compute(fx, fy);
+  }
+  if (iterations) *iterations = it;
   ++count;
   return s.pressure();
 }
@@ -53,7 +64,7 @@ Packing make_pillar(const PackingSystem& s, const std::vector<Species>& species,
     p.x_m.push_back(s.x()[i] * d_large_m);
     p.y_m.push_back(s.y()[i] * d_large_m);
     p.radius_m.push_back(s.radius()[i] * d_large_m);
-    p.species.push_back(species[i]);
+    p.species.push_back(species[s.original_index()[i]]);
   }
   p.width0_m = s.box_x() * d_large_m;
   double lo = INFINITY, hi = -INFINITY;
@@ -97,8 +108,8 @@ Packing generate_packing(const PackingOptions& opt, double d_large_m, const Prog
   }
   int minimisations = 0;
   report(0.0, "minimising the random start");
-  PackingSystem jammed(x, y, radius, lambda, 2 * lambda);
-  double p_jammed = relax(jammed, opt.energy_tolerance, minimisations);
+  PackingSystem jammed(x, y, radius, lambda, 2 * lambda, opt.threads);
+  double p_jammed = relax(jammed, opt, minimisations);
   if (p_jammed <= opt.pressure_target)
     throw ParamError("the random start did not jam: raise the initial area fraction");
 
@@ -121,10 +132,12 @@ Packing generate_packing(const PackingOptions& opt, double d_large_m, const Prog
     step = std::max(step, opt.expansion_resolution);
     PackingSystem trial = jammed;
     trial.scale_box(1 + step);
-    const double p = relax(trial, opt.energy_tolerance, minimisations);
+    long iterations = 0;
+    const double p = relax(trial, opt, minimisations, &iterations);
     {
       std::ostringstream s;
-      s << "phi = " << trial.area_fraction() << ", p = " << p << " eps/D^2";
+      s << "phi = " << trial.area_fraction() << ", p = " << p << " eps/D^2 (" << iterations
+        << " FIRE iterations)";
       const double done = std::clamp(std::log(phi_start / trial.area_fraction()) /
                                          std::log(phi_start / 0.84), 0.0, 0.95);
       report(done, s.str());

@@ -1,15 +1,37 @@
 #include "packing_system.h"
 
+#include "parallel.h"
+
 #include <algorithm>
 #include <cmath>
 
 namespace pillar {
 
 PackingSystem::PackingSystem(std::vector<double> x, std::vector<double> y,
-                             std::vector<double> radius, double box_x, double box_y)
-    : x_(std::move(x)), y_(std::move(y)), r_(std::move(radius)), box_x_(box_x), box_y_(box_y) {
+                             std::vector<double> radius, double box_x, double box_y, int threads)
+    : x_(std::move(x)), y_(std::move(y)), r_(std::move(radius)), box_x_(box_x), box_y_(box_y),
+      pool_(&shared_pool(threads)) {
+  original_.resize(x_.size());
+  for (int i = 0; i < size(); ++i) original_[i] = i;
+  vx_.assign(x_.size(), 0.0);
+  vy_.assign(x_.size(), 0.0);
   for (int i = 0; i < size(); ++i) wrap(i);
   build_neighbours();
+}
+
+void PackingSystem::sort_by_cells() {
+  const int n = size();
+  auto permute = [&](auto& v) {
+    std::remove_reference_t<decltype(v)> out(v.size());
+    for (int k = 0; k < n; ++k) out[k] = v[grid_.order[k]];
+    v.swap(out);
+  };
+  permute(x_);
+  permute(y_);
+  permute(r_);
+  permute(original_);
+  permute(vx_);
+  permute(vy_);
 }
 
 void PackingSystem::wrap(int i) {
@@ -73,9 +95,14 @@ void PackingSystem::build_neighbours() {
   if (all_pairs_) {
     for (int i = 0; i < n; ++i)
       for (int j = i + 1; j < n; ++j) consider(i, j);
+    build_incidence();
     return;
   }
   grid_.build(x_.data(), y_.data(), n, 0, box_x_, 0, box_y_, reach, true);
+  sort_by_cells();
+  grid_.build(x_.data(), y_.data(), n, 0, box_x_, 0, box_y_, reach, true);
+  x_ref_ = x_;
+  y_ref_ = y_;
   for (int cy = 0; cy < grid_.ny; ++cy)
     for (int cx = 0; cx < grid_.nx; ++cx) {
       const int c = cy * grid_.nx + cx;
@@ -92,17 +119,28 @@ void PackingSystem::build_neighbours() {
         }
       }
     }
+  build_incidence();
+}
+
+void PackingSystem::build_incidence() {
+  incidence_.build(size(), pair_i_.size(), [&](size_t k, int& i, int& j) {
+    i = pair_i_[k];
+    j = pair_j_[k];
+  });
 }
 
 double PackingSystem::compute(std::vector<double>& fx, std::vector<double>& fy) {
   if (needs_rebuild()) build_neighbours();
   const int n = size();
-  fx.assign(n, 0.0);
-  fy.assign(n, 0.0);
-  double energy = 0, virial = 0;
   const double hx = 0.5 * box_x_, hy = 0.5 * box_y_;
-  const size_t np = pair_i_.size();
-  for (size_t k = 0; k < np; ++k) {
+  const long np = long(pair_i_.size());
+  pair_fx_.resize(np);
+  pair_fy_.resize(np);
+  pair_energy_.resize(np);
+  pair_virial_.resize(np);
+  // Pass 1, over pairs: the force of each pair on its i.
+  parallel_for(*pool_, size_t(np), [&](size_t k0, size_t k1) {
+  for (size_t k = k0; k < k1; ++k) {
     const int i = pair_i_[k], j = pair_j_[k];
     double dx = x_[i] - x_[j], dy = y_[i] - y_[j];
     // Minimum image; |dx| < 1.5 box holds since positions drift at most skin/2 between wraps.
@@ -110,20 +148,46 @@ double PackingSystem::compute(std::vector<double>& fx, std::vector<double>& fy) 
     if (dy > hy) dy -= box_y_; else if (dy < -hy) dy += box_y_;
     const double s = r_[i] + r_[j];
     const double r2 = dx * dx + dy * dy;
-    if (r2 >= s * s) continue;
+    if (r2 >= s * s) {
+      pair_fx_[k] = pair_fy_[k] = pair_energy_[k] = pair_virial_[k] = 0.0;
+      continue;
+    }
     const double q2 = s * s / r2, q6 = q2 * q2 * q2, q12 = q6 * q6;
-    energy += q12 - 2 * q6 + 1;
+    pair_energy_[k] = q12 - 2 * q6 + 1;
     // -dU/dr * r = 12 (q12 - q6); force on i = -dU/dr * (dx,dy)/r
     const double minus_dudr_r = 12.0 * (q12 - q6);
-    virial += minus_dudr_r;
+    pair_virial_[k] = minus_dudr_r;
     const double f_over_r = minus_dudr_r / r2;
-    fx[i] += f_over_r * dx;
-    fy[i] += f_over_r * dy;
-    fx[j] -= f_over_r * dx;
-    fy[j] -= f_over_r * dy;
+    pair_fx_[k] = f_over_r * dx;
+    pair_fy_[k] = f_over_r * dy;
   }
-  virial_ = virial;
-  return energy;
+  });
+  // Pass 2, over grains: each grain adds its pair forces in pair order.
+  fx.resize(n);
+  fy.resize(n);
+  parallel_for(*pool_, size_t(n), [&](size_t i0, size_t i1) {
+  for (size_t i = i0; i < i1; ++i) {
+    double sx = 0, sy = 0;
+    for (int a = incidence_.start[i]; a < incidence_.start[i + 1]; ++a) {
+      const int code = incidence_.entries[a], k = code >> 1;
+      if (code & 1) {
+        sx -= pair_fx_[k];
+        sy -= pair_fy_[k];
+      } else {
+        sx += pair_fx_[k];
+        sy += pair_fy_[k];
+      }
+    }
+    fx[i] = sx;
+    fy[i] = sy;
+  }
+  });
+  const auto sums = deterministic_sums<2>(*pool_, size_t(np), [&](size_t k, std::array<double, 2>& acc) {
+    acc[0] += pair_energy_[k];
+    acc[1] += pair_virial_[k];
+  });
+  virial_ = sums[1];
+  return sums[0];
 }
 
 double PackingSystem::max_overlap() const {
@@ -152,35 +216,43 @@ long PackingSystem::minimise(double energy_tolerance, long max_iterations) {
   const double max_step = 0.05;  // D per iteration: tames the huge forces of random overlaps
   double dt = 0.005, alpha = alpha0;
   int since_negative = 0;
-  std::vector<double> vx(n, 0.0), vy(n, 0.0), fx, fy;
+  std::fill(vx_.begin(), vx_.end(), 0.0);
+  std::fill(vy_.begin(), vy_.end(), 0.0);
+  std::vector<double>& vx = vx_;
+  std::vector<double>& vy = vy_;
+  std::vector<double> fx, fy;
   double e_prev = compute(fx, fy);
   long it = 0;
   int calm_iterations = 0;
   for (; it < max_iterations; ++it) {
-    double power = 0, vnorm2 = 0, fnorm2 = 0;
-    for (int i = 0; i < n; ++i) {
-      power += fx[i] * vx[i] + fy[i] * vy[i];
-      vnorm2 += vx[i] * vx[i] + vy[i] * vy[i];
-      fnorm2 += fx[i] * fx[i] + fy[i] * fy[i];
-    }
+    const auto norms = deterministic_sums<3>(*pool_, size_t(n), [&](size_t i, std::array<double, 3>& acc) {
+      acc[0] += fx[i] * vx[i] + fy[i] * vy[i];
+      acc[1] += vx[i] * vx[i] + vy[i] * vy[i];
+      acc[2] += fx[i] * fx[i] + fy[i] * fy[i];
+    });
+    const double power = norms[0], vnorm2 = norms[1], fnorm2 = norms[2];
+    double keep = 1.0, mix = 0.0;  // v <- keep v + mix F
     if (power > 0) {
-      const double mix = fnorm2 > 0 ? alpha * std::sqrt(vnorm2 / fnorm2) : 0.0;
-      for (int i = 0; i < n; ++i) {
-        vx[i] = (1 - alpha) * vx[i] + mix * fx[i];
-        vy[i] = (1 - alpha) * vy[i] + mix * fy[i];
-      }
+      keep = 1 - alpha;
+      mix = fnorm2 > 0 ? alpha * std::sqrt(vnorm2 / fnorm2) : 0.0;
       if (++since_negative > n_min) {
         dt = std::min(dt * f_inc, dt_max);
         alpha *= f_alpha;
       }
     } else {
-      std::fill(vx.begin(), vx.end(), 0.0);
-      std::fill(vy.begin(), vy.end(), 0.0);
+      keep = 0.0;
       dt *= f_dec;
       alpha = alpha0;
       since_negative = 0;
     }
-    for (int i = 0; i < n; ++i) {
+    parallel_for(*pool_, size_t(n), [&](size_t i0, size_t i1) {
+    for (size_t i = i0; i < i1; ++i) {
+      if (keep == 0.0) {
+        vx[i] = vy[i] = 0.0;
+      } else {
+        vx[i] = keep * vx[i] + mix * fx[i];
+        vy[i] = keep * vy[i] + mix * fy[i];
+      }
       vx[i] += dt * fx[i];
       vy[i] += dt * fy[i];
       double sx = dt * vx[i], sy = dt * vy[i];
@@ -192,8 +264,9 @@ long PackingSystem::minimise(double energy_tolerance, long max_iterations) {
         vx[i] *= k;
         vy[i] *= k;
       }
-      move(i, sx, sy);
+      move(int(i), sx, sy);
     }
+    });
     const double e = compute(fx, fy);
     // Energy per particle 1e-26 eps means overlaps below ~1e-13 D: nothing left to relax.
     if (e / n < 1e-26) {

@@ -5,13 +5,16 @@
 #include <vector>
 
 #include "cell_grid.h"
+#include "incidence.h"
+#include "thread_pool.h"
 
 namespace pillar {
 
 class PackingSystem {
  public:
+  // threads: 0 = all cores. The results do not depend on it (see parallel.h).
   PackingSystem(std::vector<double> x, std::vector<double> y, std::vector<double> radius,
-                double box_x, double box_y);
+                double box_x, double box_y, int threads = 1);
 
   int size() const { return int(x_.size()); }
   double box_x() const { return box_x_; }
@@ -19,6 +22,9 @@ class PackingSystem {
   const std::vector<double>& x() const { return x_; }
   const std::vector<double>& y() const { return y_; }
   const std::vector<double>& radius() const { return r_; }
+  // Grains are kept in the order of the cells of the last neighbour rebuild (for cache locality
+  // and so that each thread's slice is one region); original_index()[k] is where grain k started.
+  const std::vector<int>& original_index() const { return original_; }
 
   // Scales the box and all positions affinely by `factor`.
   void scale_box(double factor);
@@ -40,13 +46,21 @@ class PackingSystem {
  private:
   void wrap(int i);
   void build_neighbours();
+  void build_incidence();
+  void sort_by_cells();
   bool needs_rebuild() const;
 
   std::vector<double> x_, y_, r_;
+  std::vector<int> original_;
+  std::vector<double> vx_, vy_;  // FIRE velocities, members so that a rebuild can reorder them
   double box_x_, box_y_;
   double skin_ = 0.1;  // D; near jamming grains barely move, so rebuilds are rare
   bool all_pairs_ = false;  // small boxes: fewer than 3 cells a side
+  ThreadPool* pool_;  // shared, not owned
   std::vector<int> pair_i_, pair_j_;
+  // Force of each pair on its i (written in parallel), summed per grain in pair order.
+  std::vector<double> pair_fx_, pair_fy_, pair_energy_, pair_virial_;
+  Incidence incidence_;
   std::vector<double> x_ref_, y_ref_;
   CellGrid grid_;
   double virial_ = 0;

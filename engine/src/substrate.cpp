@@ -22,7 +22,9 @@ void World::Impl::substrate_and_kick() {
   const double* __restrict inv_m = g.inv_mass.data();
   const double* __restrict inv_i = g.inv_inertia.data();
   const double* __restrict rad = g.radius.data();
-  for (int i = 0; i < n; ++i) {
+  (void)n;
+  for_grain_slices([&](int i0, int i1, int) {
+  for (int i = i0; i < i1; ++i) {
     if (friction) {
       // Translation. The velocity tested is the half-step one of velocity Verlet.
       const double f_static = mass[i] * g_mu;
@@ -57,6 +59,7 @@ void World::Impl::substrate_and_kick() {
     vy[i] += half_dt * fy[i] * inv_m[i];
     om[i] += dt * tq[i] * inv_i[i];
   }
+  });
 }
 
 }  // namespace pillar

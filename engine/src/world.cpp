@@ -1,6 +1,7 @@
 #include "pillar/world.h"
 
 #include <algorithm>
+#include <thread>
 #include <cmath>
 #include <numeric>
 
@@ -96,8 +97,13 @@ World::World(World&&) noexcept = default;
 World& World::operator=(World&&) noexcept = default;
 
 WorldState World::state() const {
-  const Impl& w = *impl_;
   WorldState s;
+  copy_state_into(s, true);
+  return s;
+}
+
+void World::copy_state_into(WorldState& s, bool with_contacts) const {
+  const Impl& w = *impl_;
   s.params = w.params;
   s.width0_m = w.width0;
   s.height0_m = w.height0;
@@ -119,8 +125,8 @@ WorldState World::state() const {
   s.id = w.g.id;
   s.ut_top_m = w.g.ut_top;
   s.ut_bottom_m = w.g.ut_bottom;
-  s.contacts = w.pairs.records();
-  return s;
+  if (with_contacts) s.contacts = w.pairs.records();
+  else s.contacts.clear();
 }
 
 Observables World::observe() const {
@@ -189,6 +195,14 @@ const std::vector<double>& World::omega() const { return impl_->g.omega; }
 const std::vector<double>& World::fx() const { return impl_->g.fx; }
 const std::vector<double>& World::fy() const { return impl_->g.fy; }
 const std::vector<double>& World::radius() const { return impl_->g.radius; }
+
+void World::set_threads(int threads, int min_grains) {
+  impl_->threaded_min_grains = min_grains;
+  if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  impl_->pool = &shared_pool(std::clamp(threads, 1, 64));
+}
+
+int World::threads() const { return impl_->pool ? impl_->pool->size() : 1; }
 
 int World::pair_list_size() const { return int(impl_->pairs.pairs().size()); }
 

@@ -3,16 +3,49 @@
 #include <cstdint>
 
 #include "grain_state.h"
+#include "incidence.h"
 #include "pair_list.h"
+#include "thread_pool.h"
 #include "pillar/params.h"
 #include "pillar/world.h"
 
 namespace pillar {
 
+// The force of one grain-grain contact on its first grain i, and the torques it takes from i and j.
+struct PairForce {
+  double fx, fy, torque_i, torque_j;
+};
+
+// Per-pair results of the threaded force loop (contact_forces.cpp).
+struct ThreadedScratch {
+  std::vector<PairForce> force;
+  std::vector<char> touching;
+  std::vector<double> slice_overlap;
+};
+
 struct World::Impl {
   Params params;
   GrainState g;
   PairList pairs;
+  // Threads (set_threads): the pool, and each grain's pairs for the threaded force sums. Below
+  // threaded_min_grains the step stays serial: waking a second core costs more than it saves.
+  int threaded_min_grains = 4000;
+  ThreadPool* pool = nullptr;
+  Incidence incidence;
+  bool incidence_valid = false;
+  ThreadedScratch threaded;
+  bool threaded_step() const { return pool && pool->size() > 1 && g.size() >= threaded_min_grains; }
+  // f(begin, end) over slices of the grains, one per thread when the step is threaded.
+  template <class F>
+  void for_grain_slices(F f) {
+    const int n = g.size();
+    if (!threaded_step()) {
+      f(0, n, 0);
+      return;
+    }
+    const int slices = pool->size();
+    pool->run([&](int s) { f(int(std::int64_t(n) * s / slices), int(std::int64_t(n) * (s + 1) / slices), s); });
+  }
   std::vector<int> near_top, near_bottom;  // grains within reach of each bar at the last rebuild
   std::vector<double> x_ref, y_ref;        // positions at the last rebuild
   double bar_top_at_rebuild = 0;

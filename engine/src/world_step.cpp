@@ -23,7 +23,6 @@ double seconds_since(Clock::time_point t0) {
 
 double World::Impl::kick_and_drift() {
   const double dt = params.dt_s, half_dt = 0.5 * dt;
-  const int n = g.size();
   double* __restrict x = g.x.data();
   double* __restrict y = g.y.data();
   double* __restrict vx = g.vx.data();
@@ -33,16 +32,20 @@ double World::Impl::kick_and_drift() {
   const double* __restrict inv_m = g.inv_mass.data();
   const double* __restrict xr = x_ref.data();
   const double* __restrict yr = y_ref.data();
-  double max_disp2 = 0;
-  for (int i = 0; i < n; ++i) {
-    vx[i] += half_dt * fx[i] * inv_m[i];
-    vy[i] += half_dt * fy[i] * inv_m[i];
-    x[i] += dt * vx[i];
-    y[i] += dt * vy[i];
-    const double dx = x[i] - xr[i], dy = y[i] - yr[i];
-    max_disp2 = std::max(max_disp2, dx * dx + dy * dy);
-  }
-  return max_disp2;
+  double slice_max[64] = {};
+  for_grain_slices([&](int i0, int i1, int slice) {
+    double max_disp2 = 0;
+    for (int i = i0; i < i1; ++i) {
+      vx[i] += half_dt * fx[i] * inv_m[i];
+      vy[i] += half_dt * fy[i] * inv_m[i];
+      x[i] += dt * vx[i];
+      y[i] += dt * vy[i];
+      const double dx = x[i] - xr[i], dy = y[i] - yr[i];
+      max_disp2 = std::max(max_disp2, dx * dx + dy * dy);
+    }
+    slice_max[slice] = max_disp2;
+  });
+  return *std::max_element(slice_max, slice_max + 64);
 }
 
 bool World::Impl::needs_rebuild(double max_disp2) const {
@@ -65,6 +68,7 @@ void World::Impl::rebuild() {
     if (g.y[i] - g.radius[i] < bar_bottom_y + skin) near_bottom.push_back(i);
     else g.ut_bottom[i] = 0.0;
   }
+  incidence_valid = false;
   ++profile.rebuilds;
 }
 

@@ -53,6 +53,27 @@ class TstMainWindow : public QObject {
     QCOMPARE(enabled, 5);
   }
 
+  // Presentation mode: full screen, large fonts, the view and the curves in two halves.
+  void presentationPutsViewAndCurveSideBySide() {
+    ui::MainWindow w(pillar::Params{});
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QAction* presentation = nullptr;
+    for (QAction* menu : w.menuBar()->actions())
+      if (menu->menu())
+        for (QAction* a : menu->menu()->actions())
+          if (a->text().contains("Presentation")) presentation = a;
+    QVERIFY(presentation);
+    presentation->trigger();
+    QVERIFY(QTest::qWaitFor([&] {
+      const int total = w.width();
+      return w.plots().isVisible() && w.viewport().width() > 0.4 * total && w.plots().width() > 0.4 * total;
+    }, 5000));
+    QVERIFY(QApplication::font().pointSizeF() >= 14);
+    presentation->trigger();
+    QVERIFY(QTest::qWaitFor([&] { return QApplication::font().pointSizeF() < 14; }, 5000));
+  }
+
   void badInputIsRefusedInPlace() {
     ui::MainWindow w(pillar::Params{});
     ui::ParameterPanel& panel = w.parameters();

@@ -82,6 +82,30 @@ class TstSimWorker : public QObject {
     QVERIFY(wait_for([&] { return latest_step(w) == 0; }));
   }
 
+  // Selecting a grain makes the engine send that grain's contacts, and only while selected.
+  void inspectorReceivesTheSelectedGrainsContacts() {
+    sim::SimWorker w;
+    w.start();
+    w.post(sim::SetParams{small()});
+    w.post(sim::StepOnce{3000});  // compressed a little: the pillar carries load
+    QVERIFY(wait_for([&] { return latest_step(w) == 3000; }));
+    // A grain in the middle of the pillar touches others once it is loaded.
+    w.post(sim::SetInspector{100});
+    w.post(sim::StepOnce{1});
+    QVERIFY(wait_for([&] { return latest_step(w) == 3001; }));
+    const sim::InspectedGrain& g = w.snapshots().front().inspected;
+    QCOMPARE(g.grain, 100);
+    QVERIFY(!g.contacts.empty());
+    for (const auto& c : g.contacts) {
+      QVERIFY(c.fn_mgmu > 0);
+      QVERIFY(std::abs(c.ft_mgmu) <= w.params().mu_grain * c.fn_mgmu * (1 + 1e-9));
+    }
+    w.post(sim::SetInspector{-1});
+    w.post(sim::StepOnce{1});
+    QVERIFY(wait_for([&] { return latest_step(w) == 3002; }));
+    QCOMPARE(w.snapshots().front().inspected.grain, -1);
+  }
+
   void timelineShowSaveOpen() {
     sim::SimWorker w;
     QSignalSpy timeline(&w, &sim::SimWorker::timeline_changed);
@@ -124,8 +148,19 @@ class TstSimWorker : public QObject {
     QVERIFY(QFileInfo(mp4).size() > 1000);
     // Open it again: playback, no stepping.
     QSignalSpy shown(&w, &sim::SimWorker::shown_frame_changed);
+    QSignalSpy samples(&w, &sim::SimWorker::samples_ready);
     w.post(sim::OpenTrajectory{path.toStdString()});
     QVERIFY(wait_for([&] { return !shown.isEmpty() && shown.last().at(0).toInt() == 0; }));
+    // kappa is recomputed from the file's frames: one value per later frame. (Not bounded by 1 in a
+    // transient: the substrate can dissipate stored elastic energy faster than the bar works.)
+    QVERIFY(!samples.isEmpty());
+    int kappas = 0;
+    for (const sim::Sample& s : samples.last().at(0).value<QVector<sim::Sample>>())
+      if (std::isfinite(s.kappa)) {
+        QVERIFY2(s.kappa >= 0, qPrintable(QString::number(s.kappa)));
+        ++kappas;
+      }
+    QVERIFY2(kappas >= int(strains.size()) - 1, qPrintable(QString("%1 kappa values").arg(kappas)));
     w.set_playing(true);
     QVERIFY(wait_for([&] { return shown.last().at(0).toInt() >= 2; }));
     // Reset after opening: a live run from the file's first frame.

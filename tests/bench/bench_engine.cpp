@@ -3,7 +3,8 @@
 // bar speed-up of 1000, then times steps at the study's dt and v_c. Prints CSV:
 //   n,ns_per_grain_step,contacts_per_grain,peak_mb
 // peak_mb is the process's peak resident memory after that N (packing generation included).
-// Usage: bench_engine [--n 1000,4000,16000] [--steps 3000] [--packings DIR] [--skin D]
+// Usage: bench_engine [--n 1000,4000,16000] [--steps 3000] [--packings DIR] [--skin D] [--threads 1,2]
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
@@ -18,6 +19,7 @@ int main(int argc, char** argv) {
   long timed_steps = 3000;
   std::string dir = "bench-packings";
   double skin_D = pillar::Params{}.skin_over_D;
+  std::vector<int> thread_counts{1};
   for (int k = 1; k + 1 < argc; k += 2) {
     if (!std::strcmp(argv[k], "--n")) {
       sizes.clear();
@@ -27,11 +29,19 @@ int main(int argc, char** argv) {
       timed_steps = std::atol(argv[k + 1]);
     } else if (!std::strcmp(argv[k], "--packings")) {
       dir = argv[k + 1];
+    } else if (!std::strcmp(argv[k], "--threads")) {
+      thread_counts.clear();
+      std::stringstream s(argv[k + 1]);
+      for (std::string item; std::getline(s, item, ',');) thread_counts.push_back(std::atoi(item.c_str()));
     } else if (!std::strcmp(argv[k], "--skin")) {
       skin_D = std::atof(argv[k + 1]);
     }
   }
-  std::printf("n,ns_per_grain_step,contacts_per_grain,peak_mb\n");
+  // With --threads the rows also give the thread count and the largest difference in x (in D)
+  // from the first count's run after the same steps: threads must not change the trajectory.
+  const bool with_threads_column = thread_counts.size() > 1 || thread_counts[0] != 1;
+  std::printf(with_threads_column ? "n,ns_per_grain_step,contacts_per_grain,peak_mb,threads,max_dx_vs_first_D\n"
+                                  : "n,ns_per_grain_step,contacts_per_grain,peak_mb\n");
   for (int n : sizes) {
     const pillar::Packing packing = bench::cached_packing(n, 1, dir);
     pillar::Params p;
@@ -48,19 +58,31 @@ int main(int argc, char** argv) {
     s.params.bar_speedup = 1;
     // Keep the bar where it is: the bar position is computed from the step count and speed.
     s.bar_top_y0_m = world.bar_top_y_m() + s.params.bar_velocity_m_per_s() * s.params.dt_s * double(s.step);
-    pillar::World flow(s);
-    flow.advance(200);  // warm-up
-    const auto t0 = std::chrono::steady_clock::now();
-    flow.advance(timed_steps);
-    const double seconds = bench::seconds_since(t0);
-    const pillar::StepProfile& pr = flow.profile();
-    const double per = 1e9 / (double(timed_steps + 200) * n);
-    std::fprintf(stderr, "N = %d stages (ns/grain-step): contacts %.2f, kick+drift %.2f, substrate+kick %.2f, neighbours %.2f (%ld rebuilds), %.2f listed pairs per grain\n",
-                 n, pr.contacts_s * per, pr.integrate_s * per, pr.substrate_s * per, pr.neighbour_s * per, pr.rebuilds,
-                 double(flow.pair_list_size()) / n);
-    std::printf("%d,%.2f,%.3f,%.1f\n", n, 1e9 * seconds / (double(timed_steps) * n),
-                double(flow.contact_count()) / n, bench::peak_rss_mb());
-    std::fflush(stdout);
+    std::vector<double> x_reference;  // final positions of the first thread count
+    for (int threads : thread_counts) {
+      pillar::World flow(s);
+      flow.set_threads(threads);
+      flow.advance(200);  // warm-up
+      const auto t0 = std::chrono::steady_clock::now();
+      flow.advance(timed_steps);
+      const double seconds = bench::seconds_since(t0);
+      const pillar::StepProfile& pr = flow.profile();
+      const double per = 1e9 / (double(timed_steps + 200) * n);
+      std::fprintf(stderr, "N = %d, %d thread(s), stages (ns/grain-step): contacts %.2f, kick+drift %.2f, substrate+kick %.2f, neighbours %.2f (%ld rebuilds), %.2f listed pairs per grain\n",
+                   n, flow.threads(), pr.contacts_s * per, pr.integrate_s * per, pr.substrate_s * per, pr.neighbour_s * per,
+                   pr.rebuilds, double(flow.pair_list_size()) / n);
+      std::printf("%d,%.2f,%.3f,%.1f", n, 1e9 * seconds / (double(timed_steps) * n),
+                  double(flow.contact_count()) / n, bench::peak_rss_mb());
+      if (with_threads_column) {
+        // The accuracy cost of threads: none, if the positions equal the first count's bit for bit.
+        if (x_reference.empty()) x_reference = flow.x();
+        double worst = 0;
+        for (int i = 0; i < n; ++i) worst = std::max(worst, std::abs(flow.x()[i] - x_reference[i]));
+        std::printf(",%d,%.3g", flow.threads(), worst / p.diameter_large_m);
+      }
+      std::printf("\n");
+      std::fflush(stdout);
+    }
   }
   return 0;
 }

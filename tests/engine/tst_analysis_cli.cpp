@@ -4,6 +4,8 @@
 #include <QImage>
 #include <QtTest>
 
+#include "pillar/trajectory.h"
+
 #include <hdf5.h>
 
 #include <fstream>
@@ -85,7 +87,11 @@ class TstAnalysisCli : public QObject {
         QVERIFY(line.find(" z ") == std::string::npos);
       }
     }
-    QCOMPARE(frames, 21);
+    // One dump frame per trajectory frame: 0, 0.0015, ..., 0.03, and the last step if the bar's
+    // whole-step travel does not land on a frame.
+    const int stored = int(pillar::TrajectoryReader(path("run.h5").toStdString()).frame_count());
+    QVERIFY(stored == 21 || stored == 22);
+    QCOMPARE(frames, stored);
     QCOMPARE(atoms_header, frames);
     r = run_cli({"export", path("run.h5"), "--format", "h5md3d", "--quiet"});
     QVERIFY2(r.exit_code == 0, qPrintable(r.err));
@@ -95,7 +101,7 @@ class TstAnalysisCli : public QObject {
     hsize_t dims[3];
     QCOMPARE(H5Sget_simple_extent_ndims(s), 3);
     H5Sget_simple_extent_dims(s, dims, nullptr);
-    QCOMPARE(dims[0], hsize_t(21));
+    QCOMPARE(dims[0], hsize_t(stored));
     QCOMPARE(dims[2], hsize_t(3));
     std::vector<double> v(dims[0] * dims[1] * 3);
     H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());

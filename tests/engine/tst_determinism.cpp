@@ -2,6 +2,8 @@
 // state continues exactly as the uninterrupted run.
 #include <QtTest>
 
+#include <cstring>
+
 #include "pillar/world.h"
 #include "test_scenes.h"
 
@@ -24,6 +26,27 @@ class TstDeterminism : public QObject {
     b.advance(20000);
     QVERIFY(a.strain() > 0.002);
     QVERIFY(same_state(a.state(), b.state()));
+  }
+
+  // Threads split the force loop, but every sum keeps the serial order: 1, 2 and 3 threads give
+  // the same trajectory bit for bit (memcmp, so even the signs of zeros agree).
+  void threadCountDoesNotChangeResults() {
+    const pillar::Params p = scenes::fast_compression(300);
+    std::vector<pillar::WorldState> ends;
+    for (int threads : {1, 2, 3}) {
+      pillar::World w(p, scenes::pillar_packing(300, 5));
+      w.set_threads(threads, 0);  // threaded even at N = 300
+      QCOMPARE(w.threads(), threads);
+      w.advance(8000);
+      ends.push_back(w.state());
+    }
+    QVERIFY(ends[0].x_m.size() == 300 && ends[0].step == 8000);
+    for (size_t k = 1; k < ends.size(); ++k) {
+      QVERIFY(same_state(ends[0], ends[k]));
+      QVERIFY(std::memcmp(ends[0].x_m.data(), ends[k].x_m.data(), 300 * sizeof(double)) == 0);
+      QVERIFY(std::memcmp(ends[0].torque_N_m.data(), ends[k].torque_N_m.data(), 300 * sizeof(double)) == 0);
+      QVERIFY(ends[0].contacts.size() == ends[k].contacts.size());
+    }
   }
 
   void differentSeedDifferentTrajectory() {

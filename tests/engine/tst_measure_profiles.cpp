@@ -112,6 +112,42 @@ class TstMeasureProfiles : public QObject {
              qPrintable(QString("%1 %2 %3").arg(f.fn_sum_N[0]).arg(f.fn_max_N[1]).arg(fn)));
     QVERIFY(std::abs(f.substrate_N[0] - fn) < 1e-12 * fn);
   }
+
+  // The inspector's list of one grain's contacts, against the engine itself: with no substrate
+  // friction the contact forces of a grain sum to the total force the engine applied, and a
+  // pair seen from either grain has the same F_n and the same F_t along that grain's tangent.
+  void contactsOfOneGrainMatchTheEngine() {
+    pillar::Params p;
+    p.n_grains = 4;
+    p.mu_substrate = 0.0;
+    const double s = 0.999 * D;  // overlapping square of four grains
+    pillar::World w(p, pillar::packing_from_grains({0, s, 0, s}, {0, 0, s, s}, std::vector<double>(4, R),
+                                                   std::vector<pillar::Species>(4, pillar::Species::Large)));
+    w.set_velocity(0, 1e-3, 0, 5.0);
+    w.set_velocity(3, 0, -1e-3, -3.0);
+    w.advance(10);  // a few steps: enough for shear history, too few to fly apart
+    const pillar::WorldState st = w.state();
+    int sliding_or_stuck_checked = 0;
+    for (int i = 0; i < 4; ++i) {
+      const auto c = pillar::measure::grain_contacts(st, i);
+      QVERIFY(!c.contacts.empty());
+      const double scale = std::hypot(c.contact_fx_N, c.contact_fy_N) + 1e-12;
+      QVERIFY2(std::abs(c.contact_fx_N - st.fx_N[i]) < 1e-9 * scale && std::abs(c.contact_fy_N - st.fy_N[i]) < 1e-9 * scale,
+               qPrintable(QString("grain %1: contacts (%2, %3) N, engine (%4, %5) N").arg(i)
+                              .arg(c.contact_fx_N).arg(c.contact_fy_N).arg(st.fx_N[i]).arg(st.fy_N[i])));
+      for (const auto& k : c.contacts) {
+        if (k.partner < 0) continue;
+        const auto other = pillar::measure::grain_contacts(st, k.partner);
+        auto back = std::find_if(other.contacts.begin(), other.contacts.end(), [&](auto& o) { return o.partner == i; });
+        QVERIFY(back != other.contacts.end());
+        QVERIFY(std::abs(back->fn_N - k.fn_N) <= 1e-12 * k.fn_N);
+        QVERIFY(std::abs(back->ft_N - k.ft_N) <= 1e-12 * (std::abs(k.ft_N) + 1e-30));
+        QVERIFY(std::abs(k.ft_N) <= p.mu_grain * k.fn_N * (1 + 1e-9));
+        ++sliding_or_stuck_checked;
+      }
+    }
+    QVERIFY(sliding_or_stuck_checked >= 8);  // the four sides of the square, from both grains
+  }
 };
 
 QTEST_APPLESS_MAIN(TstMeasureProfiles)

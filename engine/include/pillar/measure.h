@@ -47,6 +47,22 @@ struct GrainForces {
 };
 GrainForces grain_forces(const WorldState& s);
 
+// Every contact of one grain, for the inspector. partner: the other grain, or kTopBar/kBottomBar.
+inline constexpr int kTopBar = -1, kBottomBar = -2;
+struct GrainContact {
+  int partner;
+  double fn_N;       // normal force on the grain (>= 0)
+  double ft_N;       // tangential force on the grain, along t = z x n (n from partner to grain)
+  bool sliding;      // |F_t| at the Coulomb limit mu_g F_n
+};
+struct GrainContacts {
+  std::vector<GrainContact> contacts;
+  double contact_fx_N = 0, contact_fy_N = 0;      // their sum
+  double substrate_fx_N = 0, substrate_fy_N = 0;  // total force minus contact force
+  bool stuck = false;                             // v = 0 and F = 0 after the sticking rule
+};
+GrainContacts grain_contacts(const WorldState& s, int grain);
+
 // g(r) around small or large grains, r in bins of D. Non-periodic frames use central grains at
 // least r_max from the bounding box of all centres, density N / box area; with a periodic box
 // (box_x_m > 0) every grain is central and distances use the minimum image.

@@ -34,13 +34,15 @@ struct PackingOptions {
   double pressure_target = 1e-10;       // eps/D^2, model.md §2.5
   double expansion_resolution = 1e-5;   // model.md §2.5
   double energy_tolerance = 1e-12;      // relative change of energy per particle, §2.3
+  int threads = 0;                      // 0: all cores; the packing does not depend on it
 };
 
 // Progress callback: fraction in [0,1] (an estimate) and a short status line.
 using ProgressFn = std::function<void(double fraction, const std::string& status)>;
 
 // Generates the jammed packing in units of D (large diameter 1) and returns the pillar in SI
-// (scaled by diameter_large_m). Deterministic in (options, diameter_large_m).
+// (scaled by diameter_large_m). Deterministic in (options, diameter_large_m), and the same for
+// every thread count.
 Packing generate_packing(const PackingOptions& options, double diameter_large_m,
                          const ProgressFn& progress = {});
 

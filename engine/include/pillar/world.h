@@ -42,6 +42,10 @@ class World {
   void advance(std::int64_t n);
 
   WorldState state() const;
+  // The same into an existing state, reusing its memory (no allocation once sized): for a GUI
+  // that publishes many frames a second. Without contacts the shear history is left empty,
+  // which is all a view of positions, velocities or total forces needs.
+  void copy_state_into(WorldState& out, bool with_contacts) const;
   Observables observe() const;
   Energies energies() const;
   // Runs the watchdog now: non-finite values, overlap beyond the limit, energy jump.
@@ -76,6 +80,12 @@ class World {
   void set_external_force(int i, double fx, double fy, double torque);
   // Moves the bars out of reach (no bar contacts): for tests of free grains.
   void remove_bars();
+
+  // Threads for the step (0 = all cores, at most 64). The trajectory is the same, bit for bit,
+  // for every count. Below min_grains the step stays on one thread (a second core costs more
+  // than it saves there; tests lower it).
+  void set_threads(int threads, int min_grains = 4000);
+  int threads() const;
 
   std::int64_t watchdog_interval = 1000;
   double overlap_limit_over_radius = 0.5;  // watchdog: overlap / smaller radius

@@ -1,0 +1,45 @@
+// bench_packing: wall time of the jammed-packing generator (model.md §2) for each N, with the
+// trace of its minimisations on stderr. Prints CSV:
+//   n,seed,threads,wall_s,minimisations,area_fraction,pressure_eps_per_D2,peak_mb
+// Usage: bench_packing [--n 1000,4000,16000,64000] [--seed 1] [--threads T]
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+#include <vector>
+
+#include "bench_common.h"
+#include "pillar/packing.h"
+
+int main(int argc, char** argv) {
+  std::vector<int> sizes{1000, 4000, 16000, 64000};
+  std::uint64_t seed = 1;
+  int threads = 0;  // 0: all cores
+  for (int k = 1; k + 1 < argc; k += 2) {
+    if (!std::strcmp(argv[k], "--n")) {
+      sizes.clear();
+      std::stringstream s(argv[k + 1]);
+      for (std::string item; std::getline(s, item, ',');) sizes.push_back(std::atoi(item.c_str()));
+    } else if (!std::strcmp(argv[k], "--seed")) {
+      seed = std::strtoull(argv[k + 1], nullptr, 10);
+    } else if (!std::strcmp(argv[k], "--threads")) {
+      threads = std::atoi(argv[k + 1]);
+    }
+  }
+  std::printf("n,seed,threads,wall_s,minimisations,area_fraction,pressure_eps_per_D2,peak_mb\n");
+  for (int n : sizes) {
+    pillar::PackingOptions opt;
+    opt.n = n;
+    opt.seed = seed;
+    opt.threads = threads;
+    const auto t0 = std::chrono::steady_clock::now();
+    const pillar::Packing p = pillar::generate_packing(
+        opt, pillar::Params{}.diameter_large_m, [&](double, const std::string& msg) {
+          std::fprintf(stderr, "N = %d, %7.1f s: %s\n", n, bench::seconds_since(t0), msg.c_str());
+        });
+    const double wall = bench::seconds_since(t0);
+    std::printf("%d,%llu,%d,%.1f,%d,%.6f,%.2e,%.1f\n", n, (unsigned long long)seed, threads, wall,
+                p.minimisations, p.area_fraction, p.pressure_eps_per_D2, bench::peak_rss_mb());
+    std::fflush(stdout);
+  }
+  return 0;
+}

@@ -2,6 +2,8 @@
 //   --n N --seed S --speedup S     the first run (default: the study's N = 1000 pillar, S = 100)
 //   --play                         start compressing at once
 //   --field NAME                   species, v, j2, d2min, fn, ft, friction
+//   --inspect K                    select grain K for the inspector
+//   --presentation                 start in presentation mode
 //   --screenshot FILE --after-steps K   grab the window once K steps have run, then quit
 // `pillarlab --headless <command> ...` is pillarlab-cli (run, render, ...): no display is opened.
 #include <QApplication>
@@ -48,7 +50,9 @@ int main(int argc, char** argv) {
   parser.addOptions({{"n", "number of grains", "N", "1000"}, {"seed", "packing seed", "S", "1"},
                      {"speedup", "bar speed-up", "S", "100"}, {"play", "start compressing at once"},
                      {"field", "colour field", "NAME", "v"}, {"screenshot", "grab the window to FILE", "FILE"},
-                     {"after-steps", "steps before the screenshot", "K", "300"}});
+                     {"after-steps", "steps before the screenshot", "K", "300"},
+                     {"inspect", "select grain K for the inspector", "K"},
+                     {"presentation", "start in presentation mode (full screen, view and curve side by side)"}});
   parser.process(app);
   pillar::Params p;
   p.n_grains = parser.value("n").toInt();
@@ -63,6 +67,8 @@ int main(int argc, char** argv) {
   ui::MainWindow window(p);
   if (auto f = render::field_from_name(parser.value("field"))) window.set_field(*f);
   window.show();
+  if (parser.isSet("inspect")) window.viewport().select_grain(parser.value("inspect").toInt());
+  if (parser.isSet("presentation")) window.set_presentation(true);
   if (parser.isSet("play")) window.toggle_play();
   if (parser.isSet("screenshot")) {
     const QString file = parser.value("screenshot");

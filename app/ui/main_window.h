@@ -30,6 +30,7 @@ class MainWindow : public QMainWindow {
   ~MainWindow() override;
   sim::SimWorker& worker() { return *worker_; }
   ViewportWidget& viewport() { return *viewport_; }
+  void set_presentation(bool on);  // full screen, large fonts, view and curves side by side
   PlotPanel& plots() { return *plots_; }
   ParameterPanel& parameters() { return *parameters_; }
   void set_field(render::Field f);
@@ -47,7 +48,6 @@ class MainWindow : public QMainWindow {
   void build_toolbar();
   void build_menus();
   void update_status();
-  void set_presentation(bool on);
 
   sim::SimWorker* worker_;
   ViewportWidget* viewport_;

@@ -110,6 +110,7 @@ void ViewportWidget::fit_view() {
 void ViewportWidget::select_grain(int index) {
   selected_ = index;
   update();
+  emit grain_selected(index);
 }
 
 void ViewportWidget::initializeGL() {
@@ -206,7 +207,6 @@ void ViewportWidget::mouseDoubleClickEvent(QMouseEvent* e) {
     }
   }
   select_grain(best);
-  emit grain_selected(best);
 }
 
 // The selected grain, its neighbours within R_c = 1.25 D (rings) and the affine deformation of

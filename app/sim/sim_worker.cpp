@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "pillar/errors.h"
 #include "pillar/measure.h"
@@ -41,6 +42,10 @@ InspectedGrain inspect(const pillar::WorldState& s, int grain) {
   out.omega_vc_per_R = s.omega_rad_per_s[grain] * (0.5 * units.length_m) / units.velocity_m_per_s;
   return out;
 }
+
+// All cores but one, which the GUI and the software GL renderer need (from 4000 grains on; the
+// trajectory does not depend on the count).
+int engine_threads() { return std::max(1, int(std::thread::hardware_concurrency()) - 1); }
 
 constexpr double kIntervalTau = 2.0 / 15;  // R/v_c: the study's default for v, J2, D2min
 constexpr int kRingSlots = 9;              // interval / 8 apart: the newest and 8 older
@@ -92,7 +97,7 @@ void SimWorker::start_run(const pillar::Params& p) {
     emit packing_progress(1.0, "packing ready");
   }
   world_ = std::make_unique<pillar::World>(p, packing_);
-  world_->set_threads(0);  // all cores from 4000 grains on; the trajectory does not depend on it
+  world_->set_threads(engine_threads());
   {
     std::lock_guard<std::mutex> lock(params_mutex_);
     params_ = p;
@@ -165,7 +170,7 @@ void SimWorker::open(const std::string& path) {
   std::vector<pillar::WorldState> frames;
   for (size_t k = 0; k < steps.size(); k += stride) frames.push_back(in.state(std::int64_t(k)));
   world_ = std::make_unique<pillar::World>(frames.back());
-  world_->set_threads(0);
+  world_->set_threads(engine_threads());
   packing_ = pillar::packing_from_state(frames.front());  // Reset restarts from the first frame
   {
     std::lock_guard<std::mutex> lock(params_mutex_);

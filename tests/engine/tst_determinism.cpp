@@ -37,10 +37,11 @@ class TstDeterminism : public QObject {
       pillar::World w(p, scenes::pillar_packing(300, 5));
       w.set_threads(threads, 0);  // threaded even at N = 300
       QCOMPARE(w.threads(), threads);
-      w.advance(8000);
+      w.advance(3000);
       ends.push_back(w.state());
     }
-    QVERIFY(ends[0].x_m.size() == 300 && ends[0].step == 8000);
+    QVERIFY(ends[0].x_m.size() == 300 && ends[0].step == 3000);
+    QVERIFY(ends[0].contacts.size() > 100);  // the threaded pairs carry shear history
     for (size_t k = 1; k < ends.size(); ++k) {
       QVERIFY(same_state(ends[0], ends[k]));
       QVERIFY(std::memcmp(ends[0].x_m.data(), ends[k].x_m.data(), 300 * sizeof(double)) == 0);

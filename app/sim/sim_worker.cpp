@@ -44,7 +44,7 @@ InspectedGrain inspect(const pillar::WorldState& s, int grain) {
 }
 
 // All cores but one, which the GUI and the software GL renderer need (from 4000 grains on; the
-// trajectory does not depend on the count).
+// trajectory does not depend on the count). On 2 cores that is one.
 int engine_threads() { return std::max(1, int(std::thread::hardware_concurrency()) - 1); }
 
 constexpr double kIntervalTau = 2.0 / 15;  // R/v_c: the study's default for v, J2, D2min

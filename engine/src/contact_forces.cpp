@@ -100,59 +100,90 @@ void grain_grain(World::Impl& w) {
   w.max_overlap = max_overlap;
 }
 
-// Several threads: pass 1 evaluates the pairs in parallel slices into per-pair forces; pass 2
-// gives each grain the sum of its pairs' forces in pair order. The additions are the serial
-// loop's, in its order, so the results are the same bits for any thread count.
+// From threaded_min_grains on, for any thread count (so that the bits do not depend on it):
+// grains are cut into blocks of `force_block` (fixed, not per thread), and the pairs of a block
+// are those whose i lies in it (a contiguous range, the list being sorted by i). Each block
+// scatters its pairs in list order into its own grains, and into a spill buffer for grains of
+// the next block. Threads take whole blocks. Then each grain adds the spill of the block before
+// its own. Returns false (nothing done) if a pair reaches beyond the next block.
 template <bool kRadiusLever, bool kDamping>
-void grain_grain_threaded(World::Impl& w) {
+bool grain_grain_blocked(World::Impl& w) {
   GrainState& g = w.g;
   const ContactLaw law(w);
   std::vector<Pair>& pairs = w.pairs.pairs();
-  ThreadedScratch& t = w.threaded;
-  t.force.resize(pairs.size());
-  t.touching.resize(pairs.size());
-  const int slices = w.pool->size();
-  t.slice_overlap.assign(size_t(slices), w.max_overlap);
-  w.pool->run([&](int s) {
-    const size_t k0 = pairs.size() * size_t(s) / size_t(slices), k1 = pairs.size() * size_t(s + 1) / size_t(slices);
-    double max_overlap = t.slice_overlap[s];
-    for (size_t k = k0; k < k1; ++k)
-      t.touching[k] = law.apply<kRadiusLever, kDamping>(pairs[k], max_overlap, t.force[k]);
-    t.slice_overlap[s] = max_overlap;
-  });
-  for (double m : t.slice_overlap) w.max_overlap = std::max(w.max_overlap, m);
-  if (!w.incidence_valid) {
-    w.incidence.build(g.size(), pairs.size(), [&](size_t k, int& i, int& j) {
-      i = pairs[k].i;
-      j = pairs[k].j;
-    });
-    w.incidence_valid = true;
+  BlockedScratch& t = w.blocked;
+  const int n = g.size(), block = w.force_block;
+  const int blocks = (n + block - 1) / block;
+  if (!w.blocks_valid) {  // after each rebuild: the pair range of each block, and the reach
+    t.pair_start.assign(size_t(blocks) + 1, int(pairs.size()));
+    t.reach_ok = true;
+    int b = 0;
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      while (b <= pairs[k].i / block) t.pair_start[b++] = int(k);
+      if (pairs[k].j / block > pairs[k].i / block + 1) t.reach_ok = false;
+    }
+    while (b < blocks) t.pair_start[b++] = int(pairs.size());
+    t.pair_start[blocks] = int(pairs.size());
+    w.blocks_valid = true;
   }
-  const Incidence& inc = w.incidence;
-  w.pool->run([&](int s) {
-    const int n = g.size();
-    const int i0 = int(std::int64_t(n) * s / slices), i1 = int(std::int64_t(n) * (s + 1) / slices);
-    for (int i = i0; i < i1; ++i) {
-      double sx = 0.0, sy = 0.0, st = 0.0;
-      for (int a = inc.start[i]; a < inc.start[i + 1]; ++a) {
-        const int code = inc.entries[a], k = code >> 1;
-        if (!t.touching[k]) continue;
-        const PairForce& f = t.force[k];
-        if (code & 1) {
-          sx -= f.fx;
-          sy -= f.fy;
-          st -= f.torque_j;
+  if (!t.reach_ok) return false;
+  t.spill.resize(size_t(blocks) * size_t(block) * 3);
+  const int slices = std::min(w.pool ? w.pool->size() : 1, blocks);
+  t.slice_overlap.assign(size_t(slices), w.max_overlap);
+  double* __restrict fx = g.fx.data();
+  double* __restrict fy = g.fy.data();
+  double* __restrict tq = g.torque.data();
+  auto scatter_blocks = [&](int s) {
+    const int b0 = int(std::int64_t(blocks) * s / slices), b1 = int(std::int64_t(blocks) * (s + 1) / slices);
+    double max_overlap = t.slice_overlap[s];
+    PairForce f;
+    for (int b = b0; b < b1; ++b) {
+      const int own_end = std::min(n, (b + 1) * block);
+      std::fill(fx + b * block, fx + own_end, 0.0);
+      std::fill(fy + b * block, fy + own_end, 0.0);
+      std::fill(tq + b * block, tq + own_end, 0.0);
+      double* spill = t.spill.data() + size_t(b) * size_t(block) * 3;  // for grains of block b+1
+      std::fill(spill, spill + size_t(block) * 3, 0.0);
+      for (int k = t.pair_start[b]; k < t.pair_start[b + 1]; ++k) {
+        Pair& c = pairs[k];
+        if (!law.apply<kRadiusLever, kDamping>(c, max_overlap, f)) continue;
+        fx[c.i] += f.fx;
+        fy[c.i] += f.fy;
+        tq[c.i] -= f.torque_i;
+        if (c.j < own_end) {
+          fx[c.j] -= f.fx;
+          fy[c.j] -= f.fy;
+          tq[c.j] -= f.torque_j;
         } else {
-          sx += f.fx;
-          sy += f.fy;
-          st -= f.torque_i;
+          double* sj = spill + size_t(c.j - own_end) * 3;
+          sj[0] -= f.fx;
+          sj[1] -= f.fy;
+          sj[2] -= f.torque_j;
         }
       }
-      g.fx[i] = sx;
-      g.fy[i] = sy;
-      g.torque[i] = st;
     }
-  });
+    t.slice_overlap[s] = max_overlap;
+  };
+  auto add_spills = [&](int s) {
+    const int b0 = int(std::int64_t(blocks) * s / slices), b1 = int(std::int64_t(blocks) * (s + 1) / slices);
+    for (int b = std::max(b0, 1); b < b1; ++b) {
+      const double* spill = t.spill.data() + size_t(b - 1) * size_t(block) * 3;
+      for (int i = b * block; i < std::min(n, (b + 1) * block); ++i, spill += 3) {
+        fx[i] += spill[0];
+        fy[i] += spill[1];
+        tq[i] += spill[2];
+      }
+    }
+  };
+  if (slices > 1) {
+    w.pool->run([&](int s) { if (s < slices) scatter_blocks(s); });
+    w.pool->run([&](int s) { if (s < slices) add_spills(s); });
+  } else {
+    scatter_blocks(0);
+    add_spills(0);
+  }
+  for (double m : t.slice_overlap) w.max_overlap = std::max(w.max_overlap, m);
+  return true;
 }
 
 // A bar is a grain of infinite radius (doubled stiffness); side = +1 for the top bar (above the
@@ -198,12 +229,14 @@ double grain_bar(World::Impl& w, const std::vector<int>& near, double bar_y, int
 void World::Impl::contact_forces() {
   const bool radius_lever = params.lever_arm == LeverArm::Radius;
   const bool damping = params.normal_damping_N_s_per_m > 0;
-  if (threaded_step()) {  // writes every grain's sums itself
+  bool done = false;
+  if (blocked_step()) {  // zeroes and writes every grain's sums itself
     if (radius_lever)
-      damping ? grain_grain_threaded<true, true>(*this) : grain_grain_threaded<true, false>(*this);
+      done = damping ? grain_grain_blocked<true, true>(*this) : grain_grain_blocked<true, false>(*this);
     else
-      damping ? grain_grain_threaded<false, true>(*this) : grain_grain_threaded<false, false>(*this);
-  } else {
+      done = damping ? grain_grain_blocked<false, true>(*this) : grain_grain_blocked<false, false>(*this);
+  }
+  if (!done) {
     std::fill(g.fx.begin(), g.fx.end(), 0.0);
     std::fill(g.fy.begin(), g.fy.end(), 0.0);
     std::fill(g.torque.begin(), g.torque.end(), 0.0);

@@ -3,7 +3,6 @@
 #include <cstdint>
 
 #include "grain_state.h"
-#include "incidence.h"
 #include "pair_list.h"
 #include "thread_pool.h"
 #include "pillar/params.h"
@@ -16,10 +15,11 @@ struct PairForce {
   double fx, fy, torque_i, torque_j;
 };
 
-// Per-pair results of the threaded force loop (contact_forces.cpp).
-struct ThreadedScratch {
-  std::vector<PairForce> force;
-  std::vector<char> touching;
+// Scratch of the blocked force sum (contact_forces.cpp).
+struct BlockedScratch {
+  std::vector<int> pair_start;  // (blocks + 1) first pair of each block
+  bool reach_ok = true;         // no pair reaches past the next block
+  std::vector<double> spill;    // (blocks x block x 3) forces and torques for the next block
   std::vector<double> slice_overlap;
 };
 
@@ -27,14 +27,15 @@ struct World::Impl {
   Params params;
   GrainState g;
   PairList pairs;
-  // Threads (set_threads): the pool, and each grain's pairs for the threaded force sums. Below
-  // threaded_min_grains the step stays serial: waking a second core costs more than it saves.
+  // Threads (set_threads). From threaded_min_grains on, the force sum is blocked for every
+  // thread count, so that the bits do not depend on it; below, the step is one plain loop.
   int threaded_min_grains = 4000;
+  int force_block = 4096;  // grains per block of the force sum (fixed: part of the result)
   ThreadPool* pool = nullptr;
-  Incidence incidence;
-  bool incidence_valid = false;
-  ThreadedScratch threaded;
-  bool threaded_step() const { return pool && pool->size() > 1 && g.size() >= threaded_min_grains; }
+  bool blocks_valid = false;
+  BlockedScratch blocked;
+  bool blocked_step() const { return g.size() >= threaded_min_grains; }
+  bool threaded_step() const { return blocked_step() && pool && pool->size() > 1; }
   // f(begin, end) over slices of the grains, one per thread when the step is threaded.
   template <class F>
   void for_grain_slices(F f) {

@@ -68,7 +68,7 @@ void World::Impl::rebuild() {
     if (g.y[i] - g.radius[i] < bar_bottom_y + skin) near_bottom.push_back(i);
     else g.ut_bottom[i] = 0.0;
   }
-  incidence_valid = false;
+  blocks_valid = false;
   ++profile.rebuilds;
 }
 

@@ -1,7 +1,8 @@
 // bench_packing: wall time of the jammed-packing generator (model.md §2) for each N, with the
 // trace of its minimisations on stderr. Prints CSV:
 //   n,seed,threads,wall_s,minimisations,area_fraction,pressure_eps_per_D2,peak_mb
-// Usage: bench_packing [--n 1000,4000,16000,64000] [--seed 1] [--threads T]
+// Usage: bench_packing [--n 1000,4000,16000,64000] [--seed 1] [--threads T] [--save DIR]
+// With --save the packings are written as DIR/packing_<n>_<seed>.h5, the cache bench_engine reads.
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
@@ -14,6 +15,7 @@ int main(int argc, char** argv) {
   std::vector<int> sizes{1000, 4000, 16000, 64000};
   std::uint64_t seed = 1;
   int threads = 0;  // 0: all cores
+  std::string save_dir;
   for (int k = 1; k + 1 < argc; k += 2) {
     if (!std::strcmp(argv[k], "--n")) {
       sizes.clear();
@@ -21,6 +23,8 @@ int main(int argc, char** argv) {
       for (std::string item; std::getline(s, item, ',');) sizes.push_back(std::atoi(item.c_str()));
     } else if (!std::strcmp(argv[k], "--seed")) {
       seed = std::strtoull(argv[k + 1], nullptr, 10);
+    } else if (!std::strcmp(argv[k], "--save")) {
+      save_dir = argv[k + 1];
     } else if (!std::strcmp(argv[k], "--threads")) {
       threads = std::atoi(argv[k + 1]);
     }
@@ -40,6 +44,10 @@ int main(int argc, char** argv) {
     std::printf("%d,%llu,%d,%.1f,%d,%.6f,%.2e,%.1f\n", n, (unsigned long long)seed, threads, wall,
                 p.minimisations, p.area_fraction, p.pressure_eps_per_D2, bench::peak_rss_mb());
     std::fflush(stdout);
+    if (!save_dir.empty()) {
+      std::filesystem::create_directories(save_dir);
+      pillar::write_packing(save_dir + "/packing_" + std::to_string(n) + "_" + std::to_string(seed) + ".h5", p);
+    }
   }
   return 0;
 }

@@ -28,16 +28,17 @@ class TstDeterminism : public QObject {
     QVERIFY(same_state(a.state(), b.state()));
   }
 
-  // Threads split the force loop, but every sum keeps the serial order: 1, 2 and 3 threads give
-  // the same trajectory bit for bit (memcmp, so even the signs of zeros agree).
+  // Threads split the force loop into fixed blocks, summed in one order for any thread count:
+  // 1, 2 and 3 threads give the same trajectory bit for bit (memcmp, so even zeros' signs agree).
   void threadCountDoesNotChangeResults() {
     const pillar::Params p = scenes::fast_compression(300);
     std::vector<pillar::WorldState> ends;
     for (int threads : {1, 2, 3}) {
       pillar::World w(p, scenes::pillar_packing(300, 5));
-      w.set_threads(threads, 0);  // threaded even at N = 300
+      w.set_threads(threads, 0, 128);  // blocked and threaded even at N = 300: 3 blocks
       QCOMPARE(w.threads(), threads);
       w.advance(3000);
+      QVERIFY(w.force_sum_blocked());
       ends.push_back(w.state());
     }
     QVERIFY(ends[0].x_m.size() == 300 && ends[0].step == 3000);

@@ -82,10 +82,14 @@ class World {
   void remove_bars();
 
   // Threads for the step (0 = all cores, at most 64). The trajectory is the same, bit for bit,
-  // for every count. Below min_grains the step stays on one thread (a second core costs more
-  // than it saves there; tests lower it).
-  void set_threads(int threads, int min_grains = 4000);
+  // for every count. From min_grains on the force sum runs in blocks of block_grains grains
+  // (fixed, so part of the result); below, the step stays one plain loop on one thread (a second
+  // core costs more than it saves there). Tests lower both.
+  void set_threads(int threads, int min_grains = 4000, int block_grains = 4096);
   int threads() const;
+  // Whether the last force sum ran in blocks (false below min_grains, or if some pair reached
+  // beyond the next block, when the plain loop serves every thread count alike).
+  bool force_sum_blocked() const;
 
   std::int64_t watchdog_interval = 1000;
   double overlap_limit_over_radius = 0.5;  // watchdog: overlap / smaller radius

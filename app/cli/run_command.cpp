@@ -40,8 +40,7 @@ std::string strain_text(double e) {
   return buf;
 }
 
-// --threads: 0 means all cores; results never depend on it. The default is all cores for the
-// packing and one for the step, which two threads do not yet make faster (README, Benchmarks).
+// --threads: 0 (the default) means all cores; results never depend on it.
 int thread_count(const Args& args, int fallback) {
   const double t = args.number("threads", fallback);
   if (!(t >= 0 && t <= 64 && t == std::floor(t))) throw UsageError("--threads must be a whole number from 0 (all cores) to 64");
@@ -148,9 +147,9 @@ trajectory (H5MD layout) and a stress-strain table (CSV).
   --movie <file.mp4>      also render an H.264 movie while simulating, one picture per frame
   --field <name>          the movie's colouring: species, v (default), fn, ft, friction
   --fps <n>               the movie's frame rate (default 25)
-  --threads <t>           threads (0: all cores) for the packing and the step; the results
-                          are the same, bit for bit, for any count (default: all cores for
-                          the packing, one for the step)
+  --threads <t>           threads for the packing and the step (0: all cores); the results
+                          are the same, bit for bit, for any count (default: one for the
+                          packing, where two are not faster yet; all cores for the step)
   --quiet                 no progress bar or summary
   --help                  this text
 
@@ -208,11 +207,11 @@ int run_command(const std::vector<std::string>& words) {
     pillar::validate(params);
   } else {
     pillar::validate(params);  // before minutes of packing work
-    packing = make_packing(params, quiet, thread_count(args, 0));
+    packing = make_packing(params, quiet, thread_count(args, 1));
   }
   for (const std::string& w : pillar::warnings(params)) std::cerr << "warning: " << w << "\n";
   pillar::World world(params, packing);
-  world.set_threads(thread_count(args, 1));
+  world.set_threads(thread_count(args, 0));
   pillar::TrajectoryWriter out(out_path, world);
   const auto plan = pillar::RunPlan::make(params, world.height0_m(), strain, every, per_frame);
   out.set_setting("frame_interval_steps", plan.frame_interval);
@@ -260,7 +259,7 @@ int resume_command(const std::vector<std::string>& words) {
       if (o.step <= state.step) previous.push_back(o);
   }
   pillar::World world(state);
-  world.set_threads(thread_count(args, 1));
+  world.set_threads(thread_count(args, 0));
   const double strain = args.number("strain", 0);
   plan.end_step = pillar::RunPlan::steps_for_strain(world.params(), world.height0_m(), strain);
   if (plan.end_step <= world.step_count()) {
@@ -287,7 +286,7 @@ int pack_command(const std::vector<std::string>& words) {
   args.apply_params(params);
   pillar::validate(params);
   const std::string out = args.get("out").value_or("packing.h5");
-  pillar::write_packing(out, make_packing(params, args.flag("quiet"), thread_count(args, 0)));
+  pillar::write_packing(out, make_packing(params, args.flag("quiet"), thread_count(args, 1)));
   return 0;
 }
 

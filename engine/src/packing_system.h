@@ -47,6 +47,7 @@ class PackingSystem {
   void wrap(int i);
   void build_neighbours();
   void build_incidence();
+  double compute_one_thread(std::vector<double>& fx, std::vector<double>& fy);
   void sort_by_cells();
   bool needs_rebuild() const;
 

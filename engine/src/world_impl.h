@@ -35,7 +35,9 @@ struct World::Impl {
   bool blocks_valid = false;
   BlockedScratch blocked;
   bool blocked_step() const { return g.size() >= threaded_min_grains; }
-  bool threaded_step() const { return blocked_step() && pool && pool->size() > 1; }
+  // Threads need two blocks at least: with one, only the per-grain stages would split, and at
+  // that size waking the workers costs more than it saves (measured at N = 4000).
+  bool threaded_step() const { return blocked_step() && g.size() > force_block && pool && pool->size() > 1; }
   // f(begin, end) over slices of the grains, one per thread when the step is threaded.
   template <class F>
   void for_grain_slices(F f) {

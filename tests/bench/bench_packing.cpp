@@ -14,7 +14,7 @@
 int main(int argc, char** argv) {
   std::vector<int> sizes{1000, 4000, 16000, 64000};
   std::uint64_t seed = 1;
-  int threads = 0;  // 0: all cores
+  int threads = 1;  // 0: all cores
   std::string save_dir;
   for (int k = 1; k + 1 < argc; k += 2) {
     if (!std::strcmp(argv[k], "--n")) {

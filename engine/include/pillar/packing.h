@@ -34,7 +34,7 @@ struct PackingOptions {
   double pressure_target = 1e-10;       // eps/D^2, model.md §2.5
   double expansion_resolution = 1e-5;   // model.md §2.5
   double energy_tolerance = 1e-12;      // relative change of energy per particle, §2.3
-  int threads = 0;                      // 0: all cores; the packing does not depend on it
+  int threads = 1;                      // 0: all cores; the packing does not depend on it
 };
 
 // Progress callback: fraction in [0,1] (an estimate) and a short status line.

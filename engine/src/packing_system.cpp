@@ -129,6 +129,25 @@ void PackingSystem::build_incidence() {
   });
 }
 
+bool PackingSystem::pair_term(size_t k, double hx, double hy, PairTerm& t) const {
+  const int i = pair_i_[k], j = pair_j_[k];
+  double dx = x_[i] - x_[j], dy = y_[i] - y_[j];
+  // Minimum image; |dx| < 1.5 box holds since positions drift at most skin/2 between wraps.
+  if (dx > hx) dx -= box_x_; else if (dx < -hx) dx += box_x_;
+  if (dy > hy) dy -= box_y_; else if (dy < -hy) dy += box_y_;
+  const double s = r_[i] + r_[j];
+  const double r2 = dx * dx + dy * dy;
+  if (r2 >= s * s) return false;
+  const double q2 = s * s / r2, q6 = q2 * q2 * q2, q12 = q6 * q6;
+  t.energy = q12 - 2 * q6 + 1;
+  // -dU/dr * r = 12 (q12 - q6); force on i = -dU/dr * (dx,dy)/r
+  t.virial = 12.0 * (q12 - q6);
+  const double f_over_r = t.virial / r2;
+  t.fx = f_over_r * dx;
+  t.fy = f_over_r * dy;
+  return true;
+}
+
 double PackingSystem::compute(std::vector<double>& fx, std::vector<double>& fy) {
   if (needs_rebuild()) build_neighbours();
   const int n = size();
@@ -141,27 +160,14 @@ double PackingSystem::compute(std::vector<double>& fx, std::vector<double>& fy) 
   pair_virial_.resize(np);
   // Pass 1, over pairs: the force of each pair on its i.
   parallel_for(*pool_, size_t(np), [&](size_t k0, size_t k1) {
-  for (size_t k = k0; k < k1; ++k) {
-    const int i = pair_i_[k], j = pair_j_[k];
-    double dx = x_[i] - x_[j], dy = y_[i] - y_[j];
-    // Minimum image; |dx| < 1.5 box holds since positions drift at most skin/2 between wraps.
-    if (dx > hx) dx -= box_x_; else if (dx < -hx) dx += box_x_;
-    if (dy > hy) dy -= box_y_; else if (dy < -hy) dy += box_y_;
-    const double s = r_[i] + r_[j];
-    const double r2 = dx * dx + dy * dy;
-    if (r2 >= s * s) {
-      pair_fx_[k] = pair_fy_[k] = pair_energy_[k] = pair_virial_[k] = 0.0;
-      continue;
+    PairTerm t;
+    for (size_t k = k0; k < k1; ++k) {
+      if (!pair_term(k, hx, hy, t)) t = PairTerm{};
+      pair_fx_[k] = t.fx;
+      pair_fy_[k] = t.fy;
+      pair_energy_[k] = t.energy;
+      pair_virial_[k] = t.virial;
     }
-    const double q2 = s * s / r2, q6 = q2 * q2 * q2, q12 = q6 * q6;
-    pair_energy_[k] = q12 - 2 * q6 + 1;
-    // -dU/dr * r = 12 (q12 - q6); force on i = -dU/dr * (dx,dy)/r
-    const double minus_dudr_r = 12.0 * (q12 - q6);
-    pair_virial_[k] = minus_dudr_r;
-    const double f_over_r = minus_dudr_r / r2;
-    pair_fx_[k] = f_over_r * dx;
-    pair_fy_[k] = f_over_r * dy;
-  }
   });
   // Pass 2, over grains: each grain adds its pair forces in pair order.
   fx.resize(n);
@@ -203,23 +209,15 @@ double PackingSystem::compute_one_thread(std::vector<double>& fx, std::vector<do
   double energy = 0, virial = 0;
   for (size_t b0 = 0; b0 < np; b0 += kReductionBlock) {
     double block_energy = 0, block_virial = 0;
+    PairTerm t;
     for (size_t k = b0; k < std::min(np, b0 + kReductionBlock); ++k) {
-      const int i = pair_i_[k], j = pair_j_[k];
-      double dx = x_[i] - x_[j], dy = y_[i] - y_[j];
-      if (dx > hx) dx -= box_x_; else if (dx < -hx) dx += box_x_;
-      if (dy > hy) dy -= box_y_; else if (dy < -hy) dy += box_y_;
-      const double s = r_[i] + r_[j];
-      const double r2 = dx * dx + dy * dy;
-      if (r2 >= s * s) continue;
-      const double q2 = s * s / r2, q6 = q2 * q2 * q2, q12 = q6 * q6;
-      block_energy += q12 - 2 * q6 + 1;
-      const double minus_dudr_r = 12.0 * (q12 - q6);
-      block_virial += minus_dudr_r;
-      const double f_over_r = minus_dudr_r / r2;
-      fx[i] += f_over_r * dx;
-      fy[i] += f_over_r * dy;
-      fx[j] -= f_over_r * dx;
-      fy[j] -= f_over_r * dy;
+      if (!pair_term(k, hx, hy, t)) continue;
+      block_energy += t.energy;
+      block_virial += t.virial;
+      fx[pair_i_[k]] += t.fx;
+      fy[pair_i_[k]] += t.fy;
+      fx[pair_j_[k]] -= t.fx;
+      fy[pair_j_[k]] -= t.fy;
     }
     energy += block_energy;
     virial += block_virial;

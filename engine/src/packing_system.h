@@ -48,6 +48,11 @@ class PackingSystem {
   void build_neighbours();
   void build_incidence();
   double compute_one_thread(std::vector<double>& fx, std::vector<double>& fy);
+  // One pair's energy (eps), -r dU/dr (the virial term) and force on i (eps/D); false if apart.
+  struct PairTerm {
+    double energy = 0, virial = 0, fx = 0, fy = 0;
+  };
+  bool pair_term(size_t k, double hx, double hy, PairTerm& t) const;
   void sort_by_cells();
   bool needs_rebuild() const;
 

@@ -11,7 +11,6 @@ void World::Impl::substrate_and_kick() {
   const double g_mu = params.gravity_m_per_s2 * params.mu_substrate;
   const bool friction = g_mu > 0.0;
   const double xi_v = g_mu * dt;  // the speed friction removes in one step
-  const int n = g.size();
   double* __restrict vx = g.vx.data();
   double* __restrict vy = g.vy.data();
   double* __restrict om = g.omega.data();
@@ -22,7 +21,6 @@ void World::Impl::substrate_and_kick() {
   const double* __restrict inv_m = g.inv_mass.data();
   const double* __restrict inv_i = g.inv_inertia.data();
   const double* __restrict rad = g.radius.data();
-  (void)n;
   for_grain_slices([&](int i0, int i1, int) {
   for (int i = i0; i < i1; ++i) {
     if (friction) {

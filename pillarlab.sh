@@ -8,7 +8,7 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
 
 PACKAGES=(build-essential cmake ninja-build pkg-config libeigen3-dev libhdf5-dev qt6-base-dev
-  libqcustomplot-dev fontconfig fonts-dejavu-core libgl-dev libosmesa6-dev
+  libqcustomplot-dev qt6-svg-dev fontconfig fonts-dejavu-core libgl-dev libosmesa6-dev
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libqt6opengl6-dev
   xvfb xauth libgl1-mesa-dri)
 JOBS=$(nproc 2>/dev/null || echo 2)

@@ -1,5 +1,5 @@
 # Figures for papers (Qt: QCustomPlot plots, QPainter grain maps); shared by the CLI and the GUI.
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets PrintSupport OpenGL OpenGLWidgets)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets PrintSupport OpenGL OpenGLWidgets Svg)
 find_package(QCustomPlotQt6 REQUIRED)
 add_library(pillar_report STATIC
   report/colormap.cpp
@@ -7,7 +7,7 @@ add_library(pillar_report STATIC
   report/plot_figure.cpp
 )
 target_include_directories(pillar_report PUBLIC report)
-target_link_libraries(pillar_report PUBLIC pillar_engine Qt6::Gui Qt6::Widgets Qt6::PrintSupport
+target_link_libraries(pillar_report PUBLIC pillar_engine Qt6::Gui Qt6::Widgets Qt6::PrintSupport Qt6::Svg
   QCustomPlotQt6::QCustomPlotQt6)
 
 # The renderer: OpenGL 3.3 core through a function table, OSMesa for headless frames, FFmpeg

@@ -1,10 +1,26 @@
 #include "plot_figure.h"
 
+#include <QFileInfo>
+#include <QSvgGenerator>
+
 #include <qcustomplot.h>
 
 #include <cmath>
 
 namespace report {
+
+bool save_svg(QCustomPlot& plot, const QString& file, int width, int height) {
+  QSvgGenerator svg;
+  svg.setFileName(file);
+  svg.setSize(QSize(width, height));
+  svg.setViewBox(QRect(0, 0, width, height));
+  svg.setTitle(plot.windowTitle());
+  QCPPainter painter;
+  if (!painter.begin(&svg)) return false;
+  plot.toPainter(&painter, width, height);
+  return painter.end() && QFileInfo(file).size() > 0;
+}
+
 
 QColor palette(int k) {
   static const QColor colours[] = {QColor(0, 114, 178), QColor(213, 94, 0), QColor(0, 158, 115),
@@ -95,8 +111,9 @@ bool save_plot(const PlotSpec& spec, const QString& base, QString* error) {
   plot.replot();
   const bool png = plot.savePng(base + ".png", 800, 600, 2.0);
   const bool pdf = plot.savePdf(base + ".pdf", 800, 600);
-  if (!png || !pdf) {
-    if (error) *error = "cannot write " + base + ".png/.pdf";
+  const bool svg = save_svg(plot, base + ".svg", 800, 600);
+  if (!png || !pdf || !svg) {
+    if (error) *error = "cannot write " + base + ".png/.pdf/.svg";
     return false;
   }
   return true;

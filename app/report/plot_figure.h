@@ -1,12 +1,17 @@
 // Publication plots with QCustomPlot: lines and point clouds on linear or log axes, written as
-// PNG (1600 x 1200) and PDF (vector) side by side. Needs a QApplication (offscreen is fine).
+// PNG (1600 x 1200), PDF and SVG (vector) side by side. Needs a QApplication (offscreen is fine).
 #pragma once
 #include <QColor>
 #include <QString>
 #include <QStringList>
 #include <vector>
 
+class QCustomPlot;
+
 namespace report {
+
+// Writes a plot as SVG (vector) at the given size in points; false if the file cannot be written.
+bool save_svg(QCustomPlot& plot, const QString& file, int width, int height);
 
 struct Series {
   enum Style { Line, Points, Curve };  // Curve: parametric (x not monotonic)

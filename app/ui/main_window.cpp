@@ -273,9 +273,9 @@ void MainWindow::build_menus() {
     worker_->post(sim::ExportMovie{path.toStdString()});
   });
   file->addAction("Export plots...", this, [this] {
-    const QString path = QFileDialog::getSaveFileName(this, "Export plots", "plots.pdf", "PDF (*.pdf);;PNG (*.png)");
+    const QString path = QFileDialog::getSaveFileName(this, "Export plots", "plots.pdf", "PDF (*.pdf);;SVG (*.svg);;PNG (*.png)");
     if (path.isEmpty()) return;
-    const QString ext = path.endsWith(".png", Qt::CaseInsensitive) ? "png" : "pdf";
+    const QString ext = path.endsWith(".png", Qt::CaseInsensitive) ? "png" : path.endsWith(".svg", Qt::CaseInsensitive) ? "svg" : "pdf";
     if (!plots_->save(path.left(path.lastIndexOf('.')), ext)) QMessageBox::warning(this, "Export plots", "Could not write the plots");
   });
   file->addSeparator();

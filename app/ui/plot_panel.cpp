@@ -4,6 +4,8 @@
 #include <QTabWidget>
 #include <QVBoxLayout>
 #include <cmath>
+
+#include "plot_figure.h"
 #include <qcustomplot.h>
 
 #include "pillar/measure.h"
@@ -125,7 +127,9 @@ bool PlotPanel::save(const QString& base, const QString& ext) {
   const std::pair<QCustomPlot*, const char*> plots[] = {{stress_, "stress"}, {force_, "bar_force"}, {kappa_, "kappa"}};
   for (auto [p, name] : plots) {
     const QString file = base + "_" + name + "." + ext;
-    ok = ok && (ext == "pdf" ? p->savePdf(file, 800, 600) : p->savePng(file, 800, 600, 2.0));
+    if (ext == "pdf") ok = ok && p->savePdf(file, 800, 600);
+    else if (ext == "svg") ok = ok && report::save_svg(*p, file, 800, 600);
+    else ok = ok && p->savePng(file, 800, 600, 2.0);
   }
   return ok;
 }

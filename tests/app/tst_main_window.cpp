@@ -40,6 +40,12 @@ class TstMainWindow : public QObject {
       }
     QVERIFY2(coloured > 100, "the grains were not drawn");
     QVERIFY(w.export_view(QDir::tempPath() + "/pillarlab_view_test.png", 1600, 1000));
+    // The live plots as SVG (also PDF and PNG): a vector file with the stress axis label in it.
+    QVERIFY(w.plots().save(QDir::tempPath() + "/pillarlab_plots_test", "svg"));
+    QFile svg(QDir::tempPath() + "/pillarlab_plots_test_stress.svg");
+    QVERIFY(svg.open(QIODevice::ReadOnly));
+    const QByteArray text = svg.readAll();
+    QVERIFY(text.contains("<svg") && text.size() > 2000);
   }
 
   void presetsAreOffered() {

@@ -119,6 +119,11 @@ class TstAnalysisCli : public QObject {
                              "map_J2_e0.0150", "map_D2min_e0.0150"}) {
       const QString png = path("report/") + name + ".png", pdf = path("report/") + name + ".pdf";
       QVERIFY2(QFile(pdf).size() > 1000, qPrintable(pdf));
+      if (!QString(name).startsWith("map_")) {  // the plots also as SVG (grain maps: PNG, PDF)
+        QFile svg(path("report/") + name + ".svg");
+        QVERIFY2(svg.open(QIODevice::ReadOnly) && svg.size() > 1000, qPrintable(svg.fileName()));
+        QVERIFY(svg.readAll().contains("<svg"));
+      }
       QImage image(png);
       QVERIFY2(!image.isNull(), qPrintable(png));
       std::set<QRgb> colours;  // not blank: a real figure has many colours

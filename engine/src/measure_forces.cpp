@@ -1,7 +1,9 @@
 // Contact forces per grain (model.md §4), recomputed from positions and the shear history of the
 // frame with the engine's contact law: F_n = k_n delta, F_t = -k_t u (2 k_n, 2 k_t on bars). The
 // substrate friction is the difference between the frame's total force and the contact force.
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "pair_search.h"
 #include "pillar/measure.h"
@@ -91,13 +93,15 @@ GrainContacts grain_contacts(const WorldState& s, int i) {
     const double nx = dx / r, ny = dy / r;
     // History is stored for (min, max) with n from the larger index to the smaller one's side.
     const int a = std::min(i, j), b = std::max(i, j);
-    double ux = 0, uy = 0;
-    for (const ContactRecord& c : s.contacts)
-      if (c.i == a && c.j == b) {
-        ux = c.ut_x;
-        uy = c.ut_y;
-        break;
-      }
+    double ux = 0, uy = 0;  // the records are sorted by (i, j)
+    const auto rec = std::lower_bound(s.contacts.begin(), s.contacts.end(), std::make_pair(a, b),
+                                      [](const ContactRecord& c, const std::pair<int, int>& key) {
+                                        return std::make_pair(c.i, c.j) < key;
+                                      });
+    if (rec != s.contacts.end() && rec->i == a && rec->j == b) {
+      ux = rec->ut_x;
+      uy = rec->ut_y;
+    }
     // u is the pair's history seen from its i (= a); the force on a is -k_t u, on b +k_t u.
     const double sign = (i == a) ? 1.0 : -1.0;
     const double ftx = -sign * kt * ux, fty = -sign * kt * uy;

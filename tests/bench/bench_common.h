@@ -3,8 +3,11 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "pillar/packing.h"
 #include "pillar/params.h"
@@ -38,6 +41,14 @@ inline double peak_rss_mb() {
     }
   }
   return -1;
+}
+
+// "1000,4000,16000" -> {1000, 4000, 16000}: the list options of the benchmarks.
+inline std::vector<int> int_list(const char* text) {
+  std::vector<int> out;
+  std::stringstream s(text);
+  for (std::string item; std::getline(s, item, ',');) out.push_back(std::atoi(item.c_str()));
+  return out;
 }
 
 inline double seconds_since(std::chrono::steady_clock::time_point t0) {

@@ -22,17 +22,13 @@ int main(int argc, char** argv) {
   std::vector<int> thread_counts{1};
   for (int k = 1; k + 1 < argc; k += 2) {
     if (!std::strcmp(argv[k], "--n")) {
-      sizes.clear();
-      std::stringstream s(argv[k + 1]);
-      for (std::string item; std::getline(s, item, ',');) sizes.push_back(std::atoi(item.c_str()));
+      sizes = bench::int_list(argv[k + 1]);
     } else if (!std::strcmp(argv[k], "--steps")) {
       timed_steps = std::atol(argv[k + 1]);
     } else if (!std::strcmp(argv[k], "--packings")) {
       dir = argv[k + 1];
     } else if (!std::strcmp(argv[k], "--threads")) {
-      thread_counts.clear();
-      std::stringstream s(argv[k + 1]);
-      for (std::string item; std::getline(s, item, ',');) thread_counts.push_back(std::atoi(item.c_str()));
+      thread_counts = bench::int_list(argv[k + 1]);
     } else if (!std::strcmp(argv[k], "--skin")) {
       skin_D = std::atof(argv[k + 1]);
     }

@@ -18,9 +18,7 @@ int main(int argc, char** argv) {
   std::string save_dir;
   for (int k = 1; k + 1 < argc; k += 2) {
     if (!std::strcmp(argv[k], "--n")) {
-      sizes.clear();
-      std::stringstream s(argv[k + 1]);
-      for (std::string item; std::getline(s, item, ',');) sizes.push_back(std::atoi(item.c_str()));
+      sizes = bench::int_list(argv[k + 1]);
     } else if (!std::strcmp(argv[k], "--seed")) {
       seed = std::strtoull(argv[k + 1], nullptr, 10);
     } else if (!std::strcmp(argv[k], "--save")) {

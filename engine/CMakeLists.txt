@@ -8,6 +8,7 @@ add_library(pillar_engine STATIC
   src/thread_pool.cpp
   src/contact_forces.cpp
   src/substrate.cpp
+  src/sleep.cpp
   src/world_step.cpp
   src/world.cpp
   src/watchdog.cpp

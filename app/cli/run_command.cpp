@@ -150,6 +150,8 @@ trajectory (H5MD layout) and a stress-strain table (CSV).
   --threads <t>           threads for the packing and the step (0: all cores); the results
                           are the same, bit for bit, for any count (default: one for the
                           packing, where two are not faster yet; all cores for the step)
+  --no-sleep              compute every grain every step (sleeping grains, on by default,
+                          skip stuck grains that touch only stuck ones: exact to round-off)
   --quiet                 no progress bar or summary
   --help                  this text
 
@@ -172,7 +174,7 @@ pillar, to start several runs from one packing with 'run --packing'.
 }  // namespace
 
 int run_command(const std::vector<std::string>& words) {
-  Args args(words, {"quiet", "help"});
+  Args args(words, {"quiet", "help", "no-sleep"});
   if (args.flag("help")) {
     std::cout << kRunHelp << param_help();
     return 0;
@@ -212,7 +214,9 @@ int run_command(const std::vector<std::string>& words) {
   for (const std::string& w : pillar::warnings(params)) std::cerr << "warning: " << w << "\n";
   pillar::World world(params, packing);
   world.set_threads(thread_count(args, 0));
+  world.set_sleeping(!args.flag("no-sleep"));
   pillar::TrajectoryWriter out(out_path, world);
+  out.set_setting("sleeping", world.sleeping() ? 1 : 0);  // a resume keeps it, to stay exact
   const auto plan = pillar::RunPlan::make(params, world.height0_m(), strain, every, per_frame);
   out.set_setting("frame_interval_steps", plan.frame_interval);
   out.set_setting("sample_interval_steps", plan.sample_interval);
@@ -248,18 +252,21 @@ int resume_command(const std::vector<std::string>& words) {
   pillar::RunPlan plan;
   std::vector<pillar::Observables> previous;
   std::string csv_path;
+  bool sleeping = true;
   {
     pillar::TrajectoryReader reader(path);
     if (reader.frame_count() == 0) throw pillar::FileError("'" + path + "' has no complete frame to resume from");
     state = reader.state(reader.frame_count() - 1);
     plan.frame_interval = reader.setting_int("frame_interval_steps", 1);
     plan.sample_interval = reader.setting_int("sample_interval_steps", 1);
+    sleeping = reader.setting_int("sleeping", 1) != 0;
     csv_path = args.get("csv").value_or(reader.setting_string("stress_table", default_csv(path)));
     for (const auto& o : reader.samples())
       if (o.step <= state.step) previous.push_back(o);
   }
   pillar::World world(state);
   world.set_threads(thread_count(args, 0));
+  world.set_sleeping(sleeping);
   const double strain = args.number("strain", 0);
   plan.end_step = pillar::RunPlan::steps_for_strain(world.params(), world.height0_m(), strain);
   if (plan.end_step <= world.step_count()) {

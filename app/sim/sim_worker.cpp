@@ -480,7 +480,14 @@ void SimWorker::run() {
             const double f_mean = 0.5 * (ring_bar_force_.front() + ring_bar_force_.back());
             kappa = f_mean > 0 ? p_gs / (f_mean * p.bar_velocity_m_per_s()) : NAN;
           }
-          pending_.push_back({o.strain, o.stress_N_per_m / units.stress_N_per_m, o.bar_force_N / units.force_N, kappa});
+          // Mean fraction of grains asleep since the last sample.
+          const std::int64_t asleep_sum = world_->asleep_grain_steps(), steps_now = world_->step_count();
+          double asleep = NAN;
+          if (steps_now > sample_step_ && asleep_sum >= sample_asleep_sum_)
+            asleep = double(asleep_sum - sample_asleep_sum_) / (double(steps_now - sample_step_) * world_->size());
+          sample_asleep_sum_ = asleep_sum;
+          sample_step_ = steps_now;
+          pending_.push_back({o.strain, o.stress_N_per_m / units.stress_N_per_m, o.bar_force_N / units.force_N, kappa, asleep});
         }
         dirty = true;
       } catch (const pillar::BlowUpError& e) {

@@ -26,6 +26,7 @@ struct CrossoverResult {
 
 struct Sample {
   double strain, stress_mgmu_per_D, bar_force_mgmu, kappa;  // kappa NaN until an interval exists
+  double asleep_fraction = NAN;  // mean since the last sample; NaN for an opened file (not stored)
 };
 
 class SimWorker : public QThread {
@@ -94,6 +95,7 @@ class SimWorker : public QThread {
   std::uint64_t sequence_ = 0;
   QVector<Sample> pending_;
   double steps_per_second_ = 0;
+  std::int64_t sample_step_ = 0, sample_asleep_sum_ = 0;  // at the last sample: for its asleep fraction
   // The timeline: full states every timeline_spacing_ steps (at least the interval), thinned by
   // dropping every other frame when it would pass the memory budget.
   std::vector<pillar::WorldState> timeline_;

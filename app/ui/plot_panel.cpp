@@ -28,6 +28,8 @@ PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent) {
   stress_ = make_plot("strain", "stress [m g mu / D]");
   force_ = make_plot("strain", "F_bar [m g mu]");
   kappa_ = make_plot("strain", "kappa = P_gs / P_in");
+  asleep_ = make_plot("strain", "grains asleep");
+  asleep_->setToolTip("Fraction of grains skipped by sleeping (stuck, touching only stuck grains): the exact saving");
   // Live curves on one tab, the crossover cloud (computed on request) on the other.
   auto* tabs = new QTabWidget;
   auto* live = new QWidget;
@@ -35,6 +37,7 @@ PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent) {
   live_layout->addWidget(stress_, 2);
   live_layout->addWidget(force_, 1);
   live_layout->addWidget(kappa_, 1);
+  live_layout->addWidget(asleep_, 1);
   tabs->addTab(live, "Curves");
   auto* cross = new QWidget;
   auto* cross_layout = new QVBoxLayout(cross);
@@ -63,12 +66,14 @@ PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent) {
   });
   kappa_graph_ = kappa_->addGraph();
   kappa_graph_->setPen(QPen(QColor(204, 121, 167), 1.5));
+  asleep_graph_ = asleep_->addGraph();
+  asleep_graph_->setPen(QPen(QColor(86, 180, 233), 1.5));
 }
 
 void PlotPanel::clear() {
-  for (QCPGraph* g : {stress_graph_, current_, force_graph_, kappa_graph_}) g->data()->clear();
+  for (QCPGraph* g : {stress_graph_, current_, force_graph_, kappa_graph_, asleep_graph_}) g->data()->clear();
   count_ = 0;
-  for (QCustomPlot* p : {stress_, force_, kappa_}) p->replot();
+  for (QCustomPlot* p : {stress_, force_, kappa_, asleep_}) p->replot();
 }
 
 void PlotPanel::add(const QVector<sim::Sample>& samples) {
@@ -76,16 +81,18 @@ void PlotPanel::add(const QVector<sim::Sample>& samples) {
     stress_graph_->addData(s.strain, s.stress_mgmu_per_D);
     force_graph_->addData(s.strain, s.bar_force_mgmu);
     if (std::isfinite(s.kappa)) kappa_graph_->addData(s.strain, s.kappa);
+    if (std::isfinite(s.asleep_fraction)) asleep_graph_->addData(s.strain, s.asleep_fraction);
   }
   count_ += samples.size();
   if (!samples.isEmpty()) {
     current_->data()->clear();
     current_->addData(samples.back().strain, samples.back().stress_mgmu_per_D);
   }
-  for (QCustomPlot* p : {stress_, force_, kappa_}) {
+  for (QCustomPlot* p : {stress_, force_, kappa_, asleep_}) {
     p->rescaleAxes();
     p->replot(QCustomPlot::rpQueuedReplot);
   }
+  asleep_->yAxis->setRange(0, 1);
 }
 
 void PlotPanel::show_crossover(const sim::CrossoverResult& r) {
@@ -124,7 +131,7 @@ void PlotPanel::show_crossover(const sim::CrossoverResult& r) {
 
 bool PlotPanel::save(const QString& base, const QString& ext) {
   bool ok = true;
-  const std::pair<QCustomPlot*, const char*> plots[] = {{stress_, "stress"}, {force_, "bar_force"}, {kappa_, "kappa"}};
+  const std::pair<QCustomPlot*, const char*> plots[] = {{stress_, "stress"}, {force_, "bar_force"}, {kappa_, "kappa"}, {asleep_, "asleep"}};
   for (auto [p, name] : plots) {
     const QString file = base + "_" + name + "." + ext;
     if (ext == "pdf") ok = ok && p->savePdf(file, 800, 600);

@@ -1,4 +1,5 @@
-// Live plots in the study's units: stress-strain with the current point marked, F_bar and kappa.
+// Live plots in the study's units: stress-strain with the current point marked, F_bar, kappa,
+// and the fraction of grains asleep (the exact saving of model.md §5) against strain.
 // Samples arrive in batches (~10 per second); one coalesced replot per batch.
 #pragma once
 #include <QWidget>
@@ -18,7 +19,7 @@ class PlotPanel : public QWidget {
   void add(const QVector<sim::Sample>& samples);
   void show_crossover(const sim::CrossoverResult& r);
   int sample_count() const { return count_; }
-  // Writes the three plots as <base>_stress.<ext> etc.; ext png, pdf or svg-less (png/pdf).
+  // Writes the live plots as <base>_stress.<ext>, _bar_force, _kappa and _asleep; ext png, pdf or svg.
   bool save(const QString& base, const QString& ext);
 
  signals:
@@ -26,8 +27,8 @@ class PlotPanel : public QWidget {
   void crossover_requested();
 
  private:
-  QCustomPlot *stress_, *force_, *kappa_, *crossover_;
-  QCPGraph *stress_graph_, *current_, *force_graph_, *kappa_graph_;
+  QCustomPlot *stress_, *force_, *kappa_, *asleep_, *crossover_;
+  QCPGraph *stress_graph_, *current_, *force_graph_, *kappa_graph_, *asleep_graph_;
   int count_ = 0;
 };
 

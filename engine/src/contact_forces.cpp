@@ -100,6 +100,41 @@ void grain_grain(World::Impl& w) {
   w.max_overlap = max_overlap;
 }
 
+// While some grains sleep (sleep.cpp): the pairs of awake grains only, in list order, so that
+// each awake grain adds its forces in the plain loop's order; nothing is added to a sleeper,
+// which keeps the zero force of its sticking.
+template <bool kRadiusLever, bool kDamping>
+void grain_grain_awake(World::Impl& w) {
+  GrainState& g = w.g;
+  const ContactLaw law(w);
+  double* __restrict fx = g.fx.data();
+  double* __restrict fy = g.fy.data();
+  double* __restrict tq = g.torque.data();
+  const unsigned char* asleep = w.asleep.data();
+  for (int a : w.awake) fx[a] = fy[a] = tq[a] = 0.0;
+  std::vector<Pair>& pairs = w.pairs.pairs();
+  double max_overlap = w.max_overlap;
+  PairForce f;
+  for (int row : w.awake_rows) {
+   for (int k = w.row_start[size_t(row)]; k < w.row_start[size_t(row) + 1]; ++k) {
+    Pair& c = pairs[size_t(k)];
+    if (asleep[c.i] & asleep[c.j]) continue;
+    if (!law.apply<kRadiusLever, kDamping>(c, max_overlap, f)) continue;
+    if (!asleep[c.i]) {
+      fx[c.i] += f.fx;
+      fy[c.i] += f.fy;
+      tq[c.i] -= f.torque_i;
+    }
+    if (!asleep[c.j]) {
+      fx[c.j] -= f.fx;
+      fy[c.j] -= f.fy;
+      tq[c.j] -= f.torque_j;
+    }
+   }
+  }
+  w.max_overlap = max_overlap;
+}
+
 // From threaded_min_grains on, for any thread count (so that the bits do not depend on it):
 // grains are cut into blocks of `force_block` (fixed, not per thread), and the pairs of a block
 // are those whose i lies in it (a contiguous range, the list being sorted by i). Each block
@@ -188,8 +223,10 @@ bool grain_grain_blocked(World::Impl& w) {
 
 // A bar is a grain of infinite radius (doubled stiffness); side = +1 for the top bar (above the
 // grains, normal force pushes down), -1 for the bottom bar. Returns the total normal force.
+// Sleepers (asleep non-null) are skipped: none touches the top bar, and a stuck grain's contact
+// with the fixed bottom bar would repeat itself exactly.
 double grain_bar(World::Impl& w, const std::vector<int>& near, double bar_y, int side,
-                 std::vector<double>& history) {
+                 std::vector<double>& history, const unsigned char* asleep) {
   GrainState& g = w.g;
   const Params& p = w.params;
   const double kn = 2 * p.k_n_N_per_m, kt = 2 * p.k_t_N_per_m(), mu = p.mu_grain, dt = p.dt_s;
@@ -197,6 +234,7 @@ double grain_bar(World::Impl& w, const std::vector<int>& near, double bar_y, int
   const double bar_vy = side > 0 ? -p.bar_velocity_m_per_s() : 0.0;
   double total = 0;
   for (int i : near) {
+    if (asleep && asleep[i]) continue;
     const double gap = side > 0 ? bar_y - g.y[i] : g.y[i] - bar_y;  // centre to bar plane
     const double delta = g.radius[i] - gap;
     if (delta <= 0.0) {
@@ -229,30 +267,39 @@ double grain_bar(World::Impl& w, const std::vector<int>& near, double bar_y, int
 void World::Impl::contact_forces() {
   const bool radius_lever = params.lever_arm == LeverArm::Radius;
   const bool damping = params.normal_damping_N_s_per_m > 0;
-  bool done = false;
-  if (blocked_step()) {  // zeroes and writes every grain's sums itself
+  if (any_asleep) {
     if (radius_lever)
-      done = damping ? grain_grain_blocked<true, true>(*this) : grain_grain_blocked<true, false>(*this);
+      damping ? grain_grain_awake<true, true>(*this) : grain_grain_awake<true, false>(*this);
     else
-      done = damping ? grain_grain_blocked<false, true>(*this) : grain_grain_blocked<false, false>(*this);
+      damping ? grain_grain_awake<false, true>(*this) : grain_grain_awake<false, false>(*this);
+  } else {
+    bool done = false;
+    if (blocked_step()) {  // zeroes and writes every grain's sums itself
+      if (radius_lever)
+        done = damping ? grain_grain_blocked<true, true>(*this) : grain_grain_blocked<true, false>(*this);
+      else
+        done = damping ? grain_grain_blocked<false, true>(*this) : grain_grain_blocked<false, false>(*this);
+    }
+    if (!done) {
+      std::fill(g.fx.begin(), g.fx.end(), 0.0);
+      std::fill(g.fy.begin(), g.fy.end(), 0.0);
+      std::fill(g.torque.begin(), g.torque.end(), 0.0);
+      if (radius_lever)
+        damping ? grain_grain<true, true>(*this) : grain_grain<true, false>(*this);
+      else
+        damping ? grain_grain<false, true>(*this) : grain_grain<false, false>(*this);
+    }
   }
-  if (!done) {
-    std::fill(g.fx.begin(), g.fx.end(), 0.0);
-    std::fill(g.fy.begin(), g.fy.end(), 0.0);
-    std::fill(g.torque.begin(), g.torque.end(), 0.0);
-    if (radius_lever)
-      damping ? grain_grain<true, true>(*this) : grain_grain<true, false>(*this);
-    else
-      damping ? grain_grain<false, true>(*this) : grain_grain<false, false>(*this);
-  }
+  const unsigned char* sleepers = any_asleep ? asleep.data() : nullptr;
   if (bars_active) {
-    bar_force = grain_bar(*this, near_top, bar_top_y, +1, g.ut_top);
-    grain_bar(*this, near_bottom, bar_bottom_y, -1, g.ut_bottom);
+    bar_force = grain_bar(*this, near_top, bar_top_y, +1, g.ut_top, sleepers);
+    grain_bar(*this, near_bottom, bar_bottom_y, -1, g.ut_bottom, sleepers);
   } else {
     bar_force = 0;
   }
   if (g.has_external) {
     for (int i = 0; i < g.size(); ++i) {
+      if (sleepers && sleepers[i]) continue;
       g.fx[i] += g.ext_fx[i];
       g.fy[i] += g.ext_fy[i];
       g.torque[i] += g.ext_torque[i];

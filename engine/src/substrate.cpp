@@ -21,8 +21,7 @@ void World::Impl::substrate_and_kick() {
   const double* __restrict inv_m = g.inv_mass.data();
   const double* __restrict inv_i = g.inv_inertia.data();
   const double* __restrict rad = g.radius.data();
-  for_grain_slices([&](int i0, int i1, int) {
-  for (int i = i0; i < i1; ++i) {
+  auto finish = [&](int i) {
     if (friction) {
       // Translation. The velocity tested is the half-step one of velocity Verlet.
       const double f_static = mass[i] * g_mu;
@@ -56,7 +55,13 @@ void World::Impl::substrate_and_kick() {
     vx[i] += half_dt * fx[i] * inv_m[i];
     vy[i] += half_dt * fy[i] * inv_m[i];
     om[i] += dt * tq[i] * inv_i[i];
+  };
+  if (any_asleep) {  // sleepers stick again with nothing to do (sleep.cpp)
+    for (int a : awake) finish(a);
+    return;
   }
+  for_grain_slices([&](int i0, int i1, int) {
+    for (int i = i0; i < i1; ++i) finish(i);
   });
 }
 

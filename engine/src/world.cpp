@@ -78,6 +78,10 @@ void World::Impl::init_from(const WorldState& s) {
   bar_bottom_y = s.bar_bottom_y_m;
   bar_top_y0 = s.bar_top_y0_m;
   step = s.step;
+  // A state past step 0 carries the engine's own post-substrate forces (a saved frame), so its
+  // zero forces and velocities mean "stuck" and grains may sleep from the first step on, as in
+  // the run that saved it. A packing (step 0) has no forces yet.
+  forces_trusted = s.step > 0;
   bar_work = s.bar_work_J;
   bar_force = s.bar_force_N;
   update_bar_position();
@@ -208,6 +212,12 @@ bool World::force_sum_blocked() const { return impl_->blocked_step() && impl_->b
 
 int World::threads() const { return impl_->pool ? impl_->pool->size() : 1; }
 
+void World::set_sleeping(bool on) { impl_->sleeping = on; }
+bool World::sleeping() const { return impl_->sleeping; }
+int World::asleep_count() const { return impl_->asleep_count; }
+std::int64_t World::asleep_grain_steps() const { return impl_->asleep_grain_steps; }
+void World::wake_all() { impl_->forces_trusted = false; }
+
 int World::pair_list_size() const { return int(impl_->pairs.pairs().size()); }
 
 int World::contact_count() const {
@@ -225,6 +235,7 @@ void World::set_velocity(int i, double vx, double vy, double omega) {
   impl_->g.vx.at(i) = vx;
   impl_->g.vy.at(i) = vy;
   impl_->g.omega.at(i) = omega;
+  impl_->forces_trusted = false;
 }
 
 void World::set_external_force(int i, double fx, double fy, double torque) {
@@ -233,10 +244,12 @@ void World::set_external_force(int i, double fx, double fy, double torque) {
   g.ext_fy.at(i) = fy;
   g.ext_torque.at(i) = torque;
   g.has_external = true;
+  impl_->forces_trusted = false;
 }
 
 void World::remove_bars() {
   impl_->bars_active = false;
+  impl_->forces_trusted = false;
   std::fill(impl_->g.ut_top.begin(), impl_->g.ut_top.end(), 0.0);
   std::fill(impl_->g.ut_bottom.begin(), impl_->g.ut_bottom.end(), 0.0);
 }

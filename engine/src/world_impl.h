@@ -3,6 +3,7 @@
 #include <cstdint>
 
 #include "grain_state.h"
+#include "incidence.h"
 #include "pair_list.h"
 #include "thread_pool.h"
 #include "pillar/params.h"
@@ -49,6 +50,24 @@ struct World::Impl {
     const int slices = pool->size();
     pool->run([&](int s) { f(int(std::int64_t(n) * s / slices), int(std::int64_t(n) * (s + 1) / slices), s); });
   }
+  // Sleeping grains (model.md §5, exact; sleep.cpp). `forces_trusted`: the force arrays hold
+  // the engine's own post-substrate sums of the last step (false for a fresh state or after an
+  // edit), which is what lets a zero force and velocity mean "stuck". While any grain sleeps the
+  // step works on lists: `moving` (may drift), `awake` (gets forces) and `awake_rows`
+  // (the rows of the pair list holding a pair of an awake grain).
+  bool sleeping = true;
+  bool forces_trusted = false;
+  bool any_asleep = false;    // this step runs on the awake grains only
+  bool moving_valid = false;  // `moving` and `stuck` describe the last step's result
+  int asleep_count = 0;
+  std::int64_t asleep_grain_steps = 0;  // sum of asleep_count over the steps of this World
+  std::vector<unsigned char> stuck, asleep, row_flag;
+  std::vector<int> moving, awake, awake_rows;
+  Incidence incidence;      // each grain's pairs, built on demand after a rebuild
+  std::vector<int> row_start;  // with it: the pairs of each i (the list is sorted by i)
+  bool incidence_valid = false;
+  double disp2_bound = 0;  // bound on the squared displacement of any grain since the rebuild
+
   std::vector<int> near_top, near_bottom;  // grains within reach of each bar at the last rebuild
   std::vector<double> x_ref, y_ref;        // positions at the last rebuild
   double bar_top_at_rebuild = 0;
@@ -74,6 +93,8 @@ struct World::Impl {
   bool needs_rebuild(double max_disp2) const;
   // Stages of one step, in order (world_step.cpp).
   double kick_and_drift();       // returns the largest squared displacement since rebuild
+  void choose_sleepers();        // sleep.cpp: after the drift and any rebuild
+  void note_stuck_after_step();  // sleep.cpp: after the substrate stage of an awake-only step
   void contact_forces();         // contact_forces.cpp: grain-grain and grain-bar
   void substrate_and_kick();     // substrate.cpp: sticking rule, second half kick, rotation
 };

@@ -2,6 +2,7 @@
 //   1. first half kick v += F dt / 2m and drift x += v dt (F from the previous step);
 //   2. move the top bar to its place at the new step; rebuild neighbours if anything moved more
 //      than half the skin since the last rebuild;
+//   2b. choose the sleeping grains (sleep.cpp): stuck, and touching nothing that moves;
 //   3. contact forces at the new positions, with the half-step velocities and omega(t);
 //   4. substrate friction and sticking on the summed forces, second half kick, and the
 //      first-order rotation omega += T dt / I (the study's scheme);
@@ -32,20 +33,29 @@ double World::Impl::kick_and_drift() {
   const double* __restrict inv_m = g.inv_mass.data();
   const double* __restrict xr = x_ref.data();
   const double* __restrict yr = y_ref.data();
+  auto kick_drift = [&](int i) {
+    vx[i] += half_dt * fx[i] * inv_m[i];
+    vy[i] += half_dt * fy[i] * inv_m[i];
+    x[i] += dt * vx[i];
+    y[i] += dt * vy[i];
+    const double dx = x[i] - xr[i], dy = y[i] - yr[i];
+    return dx * dx + dy * dy;
+  };
+  if (moving_valid) {
+    // Stuck grains (v = 0, F = 0) would not move: only the others drift. The largest
+    // displacement then is a bound (a grain may have moved back since), which only makes a
+    // rebuild come earlier, and rebuilds never change results.
+    for (int i : moving) disp2_bound = std::max(disp2_bound, kick_drift(i));
+    return disp2_bound;
+  }
   double slice_max[64] = {};
   for_grain_slices([&](int i0, int i1, int slice) {
     double max_disp2 = 0;
-    for (int i = i0; i < i1; ++i) {
-      vx[i] += half_dt * fx[i] * inv_m[i];
-      vy[i] += half_dt * fy[i] * inv_m[i];
-      x[i] += dt * vx[i];
-      y[i] += dt * vy[i];
-      const double dx = x[i] - xr[i], dy = y[i] - yr[i];
-      max_disp2 = std::max(max_disp2, dx * dx + dy * dy);
-    }
+    for (int i = i0; i < i1; ++i) max_disp2 = std::max(max_disp2, kick_drift(i));
     slice_max[slice] = max_disp2;
   });
-  return *std::max_element(slice_max, slice_max + 64);
+  disp2_bound = *std::max_element(slice_max, slice_max + 64);
+  return disp2_bound;
 }
 
 bool World::Impl::needs_rebuild(double max_disp2) const {
@@ -69,6 +79,8 @@ void World::Impl::rebuild() {
     else g.ut_bottom[i] = 0.0;
   }
   blocks_valid = false;
+  incidence_valid = false;
+  disp2_bound = 0;
   ++profile.rebuilds;
 }
 
@@ -86,10 +98,15 @@ void World::step() {
     w.profile.neighbour_s += std::chrono::duration<double>(t2 - t1).count();
     t1 = t2;
   }
+  w.choose_sleepers();
+  w.asleep_grain_steps += w.asleep_count;
   w.contact_forces();
   auto t3 = Clock::now();
   w.profile.contacts_s += std::chrono::duration<double>(t3 - t1).count();
   w.substrate_and_kick();
+  if (w.any_asleep) w.note_stuck_after_step();
+  else w.moving_valid = false;  // the next choice scans every grain
+  w.forces_trusted = true;
   w.bar_work += w.bar_force * w.params.bar_velocity_m_per_s() * w.params.dt_s;
   w.profile.substrate_s += seconds_since(t3);
 }

@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
     for (int threads : thread_counts) {
       pillar::World flow(s);
       flow.set_threads(threads);
+      flow.set_sleeping(false);  // the plain step: every grain every step
       flow.advance(200);  // warm-up
       const auto t0 = std::chrono::steady_clock::now();
       flow.advance(timed_steps);

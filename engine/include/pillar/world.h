@@ -1,6 +1,6 @@
 // The discrete-element pillar (model.md §3): grains, Cundall-Strack contacts, two rigid bars,
-// substrate friction, velocity Verlet. SI throughout. Single-threaded and deterministic: the same
-// state and parameters give the same trajectory bit for bit.
+// substrate friction, velocity Verlet. SI throughout. Deterministic: the same state and parameters give the
+// same trajectory bit for bit, for every thread count.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -90,6 +90,19 @@ class World {
   // Whether the last force sum ran in blocks (false below min_grains, or if some pair reached
   // beyond the next block, when the plain loop serves every thread count alike).
   bool force_sum_blocked() const;
+
+  // Sleeping grains (model.md §5; on by default): a grain stuck to the substrate and touching
+  // only stuck grains is skipped until something it touches moves. Exact up to round-off against
+  // a run without it (bench_sleep measures the bound); resumed runs and any skin or thread count
+  // sleep the same grains, so those stay bit-identical. Edits (set_velocity, external forces,
+  // remove_bars, or wake_all) wake everything for one step.
+  void set_sleeping(bool on);
+  bool sleeping() const;
+  int asleep_count() const;  // grains asleep in the last step
+  // The sum of asleep_count over every step of this World: differences give the mean asleep
+  // fraction over any stretch of steps.
+  std::int64_t asleep_grain_steps() const;
+  void wake_all();
 
   std::int64_t watchdog_interval = 1000;
   double overlap_limit_over_radius = 0.5;  // watchdog: overlap / smaller radius

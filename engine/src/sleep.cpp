@@ -1,0 +1,111 @@
+// Sleeping grains (model.md §5): the exact saving. A grain that stuck to the substrate last step
+// (v = 0, omega = 0 and, after the sticking rule, F = 0 and T = 0) does not move in this step's
+// drift. If every grain it touches now stuck too, and it does not touch the top bar (which moves
+// every step), each of its contacts sees the same overlap and zero slip, so its summed force is
+// the one that made it stick: it sticks again. Such a grain is asleep for this step: no work is
+// done for it or for pairs of two sleepers.
+//
+// The choice depends on the state only (positions, velocities, forces), never on the pair list
+// or its skin, so that a resumed run, or one with another skin or thread count, sleeps the same
+// grains and stays identical bit for bit. Against a run without sleeping the difference is
+// round-off: a skipped stuck contact would have had its shear spring re-projected onto the same
+// tangent, which can move |u| by an ulp (bench_sleep measures the bound).
+#include <cstring>
+
+#include "world_impl.h"
+
+namespace pillar {
+
+namespace {
+
+bool in_contact(const GrainState& g, const Pair& c) {
+  const double dx = g.x[c.i] - g.x[c.j], dy = g.y[c.i] - g.y[c.j];
+  const double rsum = g.radius[c.i] + g.radius[c.j];
+  return dx * dx + dy * dy < rsum * rsum;
+}
+
+}  // namespace
+
+void World::Impl::choose_sleepers() {
+  const int n = g.size();
+  const bool possible = sleeping && forces_trusted && params.mu_substrate > 0 && params.gravity_m_per_s2 > 0;
+  asleep_count = 0;
+  any_asleep = false;
+  if (!possible) {
+    moving_valid = false;
+    return;
+  }
+  if (!moving_valid) {  // after a step on every grain: read its result
+    stuck.resize(size_t(n));
+    moving.clear();
+    for (int i = 0; i < n; ++i) {
+      const bool s = g.vx[i] == 0.0 && g.vy[i] == 0.0 && g.omega[i] == 0.0 && g.fx[i] == 0.0 &&
+                     g.fy[i] == 0.0 && g.torque[i] == 0.0;
+      stuck[size_t(i)] = s;
+      if (!s) moving.push_back(i);
+    }
+  }
+  const std::vector<Pair>& list = pairs.pairs();
+  if (!incidence_valid) {
+    incidence.build(n, list.size(), [&](size_t k, int& i, int& j) { i = list[k].i; j = list[k].j; });
+    row_start.assign(size_t(n) + 1, 0);  // the list is sorted by i: row i is [row_start[i], row_start[i+1])
+    for (const Pair& c : list) ++row_start[size_t(c.i) + 1];
+    for (int i = 0; i < n; ++i) row_start[size_t(i) + 1] += row_start[size_t(i)];
+    row_flag.assign(size_t(n), 0);
+    incidence_valid = true;
+  }
+  asleep.resize(size_t(n));
+  std::memcpy(asleep.data(), stuck.data(), size_t(n));
+  awake.assign(moving.begin(), moving.end());
+  // A stuck grain touching one that moved wakes. Pairs within the skin but apart do not count:
+  // they exert no force this step, whatever the list holds.
+  for (int m : moving) {
+    for (int e = incidence.start[m]; e < incidence.start[m + 1]; ++e) {
+      const Pair& c = list[size_t(incidence.entries[e] >> 1)];
+      const int other = (incidence.entries[e] & 1) ? c.i : c.j;
+      if (asleep[size_t(other)] && in_contact(g, c)) {
+        asleep[size_t(other)] = 0;
+        awake.push_back(other);
+      }
+    }
+  }
+  if (bars_active) {
+    for (int i : near_top) {
+      if (asleep[size_t(i)] && g.y[i] + g.radius[i] > bar_top_y) {
+        asleep[size_t(i)] = 0;
+        awake.push_back(i);
+      }
+    }
+  }
+  asleep_count = n - int(awake.size());
+  any_asleep = asleep_count > 0;
+  if (!any_asleep) return;
+  // The rows of the pair list (pairs sorted by i) that hold a pair of an awake grain, in order,
+  // so that each awake grain adds its pair forces in the plain loop's order.
+  for (int a : awake) {
+    row_flag[size_t(a)] = 1;
+    for (int e = incidence.start[a]; e < incidence.start[a + 1]; ++e)
+      if (incidence.entries[e] & 1) row_flag[size_t(list[size_t(incidence.entries[e] >> 1)].i)] = 1;
+  }
+  awake_rows.resize(size_t(n));
+  int rows = 0;
+  for (int i = 0; i < n; ++i) {  // branch-free compaction
+    awake_rows[size_t(rows)] = i;
+    rows += row_flag[size_t(i)];
+  }
+  awake_rows.resize(size_t(rows));
+  std::memset(row_flag.data(), 0, size_t(n));
+}
+
+void World::Impl::note_stuck_after_step() {
+  moving.clear();
+  for (int a : awake) {
+    const bool s = g.vx[a] == 0.0 && g.vy[a] == 0.0 && g.omega[a] == 0.0 && g.fx[a] == 0.0 &&
+                   g.fy[a] == 0.0 && g.torque[a] == 0.0;
+    stuck[size_t(a)] = s;
+    if (!s) moving.push_back(a);
+  }
+  moving_valid = true;
+}
+
+}  // namespace pillar

@@ -1,0 +1,143 @@
+// Sleeping grains (model.md §5): a stuck grain touching only stuck grains is skipped. It must be
+// woken by whatever would change its force, change results by round-off at most, and keep every
+// exactness promise of the engine (restart, skin, threads) while grains sleep.
+#include <QtTest>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "pillar/world.h"
+#include "test_scenes.h"
+
+namespace {
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+bool same_state(const pillar::WorldState& a, const pillar::WorldState& b) {
+  return a.step == b.step && same_bits(a.x_m, b.x_m) && same_bits(a.y_m, b.y_m) &&
+         same_bits(a.vx_m_per_s, b.vx_m_per_s) && same_bits(a.omega_rad_per_s, b.omega_rad_per_s) &&
+         same_bits(a.fx_N, b.fx_N) && a.bar_work_J == b.bar_work_J && a.contacts.size() == b.contacts.size();
+}
+
+// Runs `steps` steps and returns the largest asleep count seen.
+int advance_counting(pillar::World& w, long steps) {
+  int most = 0;
+  for (long k = 0; k < steps; ++k) {
+    w.step();
+    most = std::max(most, w.asleep_count());
+  }
+  return most;
+}
+
+double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double worst = 0;
+  for (size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
+  return worst;
+}
+
+pillar::Params with_grain_friction(int n) {
+  pillar::Params p = scenes::frictionless(n);
+  p.mu_substrate = 0.23;
+  p.mu_grain = 0.2;
+  return p;
+}
+
+}  // namespace
+
+class TstSleeping : public QObject {
+  Q_OBJECT
+ private slots:
+  // A resting grain sleeps; a grain sliding into it wakes it and pushes it. With nothing stuck
+  // touching anything stuck there is no round-off to differ by: the runs agree bit for bit.
+  void aSleeperIsWokenByAGrainThatHitsIt() {
+    const pillar::Params p = with_grain_friction(2);
+    const double D = p.diameter_large_m;
+    pillar::World sleepy = scenes::free_grains(p, {{0.0, 0.0}, {2 * D, 0.0}});
+    pillar::World plain = scenes::free_grains(p, {{0.0, 0.0}, {2 * D, 0.0}});
+    plain.set_sleeping(false);
+    for (pillar::World* w : {&sleepy, &plain}) w->set_velocity(1, -0.5, 0.0, 0.0);
+    bool slept = false;
+    for (int s = 0; s < 60000; ++s) {  // 0.6 s: the hit grain stops within 0.25 s
+      sleepy.step();
+      plain.step();
+      if (s < 10) slept = slept || sleepy.asleep_count() == 1;
+      QVERIFY(same_bits(sleepy.x(), plain.x()) && same_bits(sleepy.vx(), plain.vx()));
+    }
+    QVERIFY2(slept, "the resting grain never slept");
+    QVERIFY2(sleepy.x()[0] < -0.1 * D, "the hit grain did not move");
+    QCOMPARE(sleepy.asleep_count(), 2);  // both at rest again
+  }
+
+  // An edit (here an external force past static friction) wakes a sleeper at once.
+  void anExternalForceWakesASleeper() {
+    const pillar::Params p = with_grain_friction(1);
+    pillar::World w = scenes::free_grains(p, {{0.0, 0.0}});
+    w.advance(3);
+    QCOMPARE(w.asleep_count(), 1);
+    const double f_static = p.mass_large_kg * p.gravity_m_per_s2 * p.mu_substrate;
+    w.set_external_force(0, 1.5 * f_static, 0.0, 0.0);
+    w.step();
+    QCOMPARE(w.asleep_count(), 0);
+    w.advance(100);
+    QVERIFY(w.x()[0] > 0.0);
+  }
+
+  // A compressed pillar: many grains sleep, and the positions stay within round-off of the
+  // plain run. The bound, 1e-9 D, is far above the measured difference (printed) and far below
+  // anything a figure could show.
+  void sleepingChangesAPillarByRoundOffOnly() {
+    const pillar::Params p = scenes::fast_compression(300, 20);
+    pillar::World sleepy(p, scenes::pillar_packing(300, 5)), plain(p, scenes::pillar_packing(300, 5));
+    plain.set_sleeping(false);
+    double asleep_sum = 0;
+    const long steps = 30000;
+    for (long k = 0; k < steps; ++k) {
+      sleepy.step();
+      plain.step();
+      asleep_sum += sleepy.asleep_count();
+    }
+    const double mean_asleep = asleep_sum / (double(steps) * 300);
+    const double dx = std::max(max_difference(sleepy.x(), plain.x()), max_difference(sleepy.y(), plain.y())) /
+                      p.diameter_large_m;
+    qInfo("strain %.4f, mean asleep fraction %.3f, largest position difference %.3g D", sleepy.strain(),
+          mean_asleep, dx);
+    QVERIFY(sleepy.strain() > 0.003);
+    QVERIFY2(mean_asleep > 0.2, "too few grains slept for the test to mean anything");
+    QVERIFY(dx < 1e-9);
+    QCOMPARE(plain.asleep_count(), 0);
+  }
+
+  // Which grains sleep depends on the state only: a restart from a state in which grains sleep
+  // continues bit for bit, and so do runs with another skin or thread count.
+  void sleepingKeepsRestartSkinAndThreadsExact() {
+    const pillar::Params p = scenes::fast_compression(300, 20);
+    pillar::World whole(p, scenes::pillar_packing(300, 5));
+    pillar::World first(p, scenes::pillar_packing(300, 5));
+    QVERIFY(advance_counting(first, 12345) > 100);
+    QVERIFY(first.asleep_count() > 0);
+    pillar::World second(first.state());
+    second.advance(7655);
+    whole.advance(20000);
+    QVERIFY(same_state(whole.state(), second.state()));
+
+    pillar::Params q = p;
+    q.skin_over_D = 0.37;
+    pillar::World other_skin(q, scenes::pillar_packing(300, 5));
+    other_skin.advance(20000);
+    QVERIFY(other_skin.profile().rebuilds != whole.profile().rebuilds);
+    QVERIFY(same_bits(other_skin.x(), whole.x()) && same_bits(other_skin.vx(), whole.vx()));
+
+    for (int threads : {2, 3}) {
+      pillar::World threaded(p, scenes::pillar_packing(300, 5));
+      threaded.set_threads(threads, 0, 128);  // blocked and threaded whenever none sleeps
+      threaded.advance(20000);
+      QVERIFY(same_state(whole.state(), threaded.state()));
+    }
+  }
+};
+
+QTEST_APPLESS_MAIN(TstSleeping)
+#include "tst_sleeping.moc"

@@ -151,7 +151,8 @@ trajectory (H5MD layout) and a stress-strain table (CSV).
                           are the same, bit for bit, for any count (default: one for the
                           packing, where two are not faster yet; all cores for the step)
   --no-sleep              compute every grain every step (sleeping grains, on by default,
-                          skip stuck grains that touch only stuck ones: exact to round-off)
+                          skip stuck grains that touch only stuck ones; the results are the
+                          same bit for bit)
   --quiet                 no progress bar or summary
   --help                  this text
 

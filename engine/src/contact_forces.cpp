@@ -2,6 +2,7 @@
 // tangential spring with Coulomb cap, torques with a consistent lever arm.
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "world_impl.h"
 
@@ -10,12 +11,25 @@ namespace pillar {
 namespace {
 
 // One Cundall-Strack step for a contact; returns F_t along the tangent t = z x n = (-ny, nx).
-// u: elastic shear displacement (in/out); (vtx, vty): tangential slip velocity; (nx, ny): normal.
-// In 2D "remove the normal part of u and restore its length" means: u becomes |u| t, signed by
-// the side of the tangent line u lies on. So one square root serves the rotation and the Coulomb
-// test (|F_t| = k_t |u|), with no division and no branch on sliding.
-inline double shear_update(double& ux, double& uy, double vtx, double vty, double nx, double ny,
-                           double dt, double kt, double cap_over_kt) {
+// u: elastic shear displacement (in/out), us its signed length along t (in/out); (vtx, vty):
+// tangential slip velocity; (nx, ny): normal. In 2D "remove the normal part of u and restore its
+// length" means: u becomes |u| t, signed by the side of the tangent line u lies on. So one square
+// root serves the rotation and the Coulomb test (|F_t| = k_t |u|), with no division and no
+// branch on sliding.
+inline double shear_update(double& ux, double& uy, double& us, double vtx, double vty, double nx,
+                           double ny, double dt, double kt, double cap_over_kt) {
+  if (vtx == 0.0 && vty == 0.0) {
+    // No slip (two grains at rest, for one): u is already along t, and re-projecting it would
+    // only move |u| by an ulp. Keeping us makes a resting contact repeat its force bit for bit,
+    // which is what lets sleeping grains (sleep.cpp) skip it with no difference at all.
+    const double capped = std::min(std::abs(us), cap_over_kt);
+    if (capped != std::abs(us)) {
+      us = std::copysign(capped, us);
+      ux = -us * ny;
+      uy = us * nx;
+    }
+    return -kt * us;
+  }
   ux += vtx * dt;
   uy += vty * dt;
   const double along_t = ny * -ux + nx * uy;  // u . t
@@ -24,6 +38,7 @@ inline double shear_update(double& ux, double& uy, double vtx, double vty, doubl
   const double signed_u = along_t > 0.0 ? length : (along_t < 0.0 ? -length : 0.0);
   ux = -signed_u * ny;
   uy = signed_u * nx;
+  us = signed_u;
   return -kt * signed_u;
 }
 
@@ -53,6 +68,7 @@ struct ContactLaw {
     if (r2 >= rsum * rsum) {  // no contact: the history dies with it
       c.ut_x = 0.0;
       c.ut_y = 0.0;
+      c.ut_signed = 0.0;
       return false;
     }
     const double r = std::sqrt(r2), inv_r = 1.0 / r;
@@ -70,7 +86,7 @@ struct ContactLaw {
     double fn = kn * delta;
     if constexpr (kDamping) fn = std::max(0.0, fn - gamma * vn);
     const double vtx = vrx - vn * nx, vty = vry - vn * ny;
-    const double ft = shear_update(c.ut_x, c.ut_y, vtx, vty, nx, ny, dt, kt, mu_over_kt * fn);
+    const double ft = shear_update(c.ut_x, c.ut_y, c.ut_signed, vtx, vty, nx, ny, dt, kt, mu_over_kt * fn);
     // F on i = F_n n + F_t t, with t = (-ny, nx). Torque on i: (-l_i n) x (F_t t) = -l_i F_t;
     // on j: (l_j n) x (-F_t t) = -l_j F_t. Equal for the study's lever arm.
     out = {fn * nx - ft * ny, fn * ny + ft * nx, li * ft, lj * ft};
@@ -79,7 +95,10 @@ struct ContactLaw {
 };
 
 // One thread: the pairs in list order, each force scattered to its two grains at once.
-template <bool kRadiusLever, bool kDamping>
+// kSleep: pairs of two sleepers (sleep.cpp) are skipped; the sums of sleepers are then partial,
+// and the substrate stage resets them to the zero force of their sticking. An awake grain's sum
+// is untouched by the skip, so it is the same to the last bit.
+template <bool kRadiusLever, bool kDamping, bool kSleep>
 void grain_grain(World::Impl& w) {
   GrainState& g = w.g;
   const ContactLaw law(w);
@@ -88,7 +107,9 @@ void grain_grain(World::Impl& w) {
   double* __restrict tq = g.torque.data();
   double max_overlap = w.max_overlap;
   PairForce f;
+  const unsigned char* asleep = w.asleep.data();
   for (Pair& c : w.pairs.pairs()) {
+    if (kSleep && (asleep[c.i] & asleep[c.j])) continue;
     if (!law.apply<kRadiusLever, kDamping>(c, max_overlap, f)) continue;
     fx[c.i] += f.fx;
     fy[c.i] += f.fy;
@@ -100,48 +121,13 @@ void grain_grain(World::Impl& w) {
   w.max_overlap = max_overlap;
 }
 
-// While some grains sleep (sleep.cpp): the pairs of awake grains only, in list order, so that
-// each awake grain adds its forces in the plain loop's order; nothing is added to a sleeper,
-// which keeps the zero force of its sticking.
-template <bool kRadiusLever, bool kDamping>
-void grain_grain_awake(World::Impl& w) {
-  GrainState& g = w.g;
-  const ContactLaw law(w);
-  double* __restrict fx = g.fx.data();
-  double* __restrict fy = g.fy.data();
-  double* __restrict tq = g.torque.data();
-  const unsigned char* asleep = w.asleep.data();
-  for (int a : w.awake) fx[a] = fy[a] = tq[a] = 0.0;
-  std::vector<Pair>& pairs = w.pairs.pairs();
-  double max_overlap = w.max_overlap;
-  PairForce f;
-  for (int row : w.awake_rows) {
-   for (int k = w.row_start[size_t(row)]; k < w.row_start[size_t(row) + 1]; ++k) {
-    Pair& c = pairs[size_t(k)];
-    if (asleep[c.i] & asleep[c.j]) continue;
-    if (!law.apply<kRadiusLever, kDamping>(c, max_overlap, f)) continue;
-    if (!asleep[c.i]) {
-      fx[c.i] += f.fx;
-      fy[c.i] += f.fy;
-      tq[c.i] -= f.torque_i;
-    }
-    if (!asleep[c.j]) {
-      fx[c.j] -= f.fx;
-      fy[c.j] -= f.fy;
-      tq[c.j] -= f.torque_j;
-    }
-   }
-  }
-  w.max_overlap = max_overlap;
-}
-
 // From threaded_min_grains on, for any thread count (so that the bits do not depend on it):
 // grains are cut into blocks of `force_block` (fixed, not per thread), and the pairs of a block
 // are those whose i lies in it (a contiguous range, the list being sorted by i). Each block
 // scatters its pairs in list order into its own grains, and into a spill buffer for grains of
 // the next block. Threads take whole blocks. Then each grain adds the spill of the block before
 // its own. Returns false (nothing done) if a pair reaches beyond the next block.
-template <bool kRadiusLever, bool kDamping>
+template <bool kRadiusLever, bool kDamping, bool kSleep>
 bool grain_grain_blocked(World::Impl& w) {
   GrainState& g = w.g;
   const ContactLaw law(w);
@@ -149,25 +135,14 @@ bool grain_grain_blocked(World::Impl& w) {
   BlockedScratch& t = w.blocked;
   const int n = g.size(), block = w.force_block;
   const int blocks = (n + block - 1) / block;
-  if (!w.blocks_valid) {  // after each rebuild: the pair range of each block, and the reach
-    t.pair_start.assign(size_t(blocks) + 1, int(pairs.size()));
-    t.reach_ok = true;
-    int b = 0;
-    for (size_t k = 0; k < pairs.size(); ++k) {
-      while (b <= pairs[k].i / block) t.pair_start[b++] = int(k);
-      if (pairs[k].j / block > pairs[k].i / block + 1) t.reach_ok = false;
-    }
-    while (b < blocks) t.pair_start[b++] = int(pairs.size());
-    t.pair_start[blocks] = int(pairs.size());
-    w.blocks_valid = true;
-  }
-  if (!t.reach_ok) return false;
+  if (!w.blocked_order()) return false;
   t.spill.resize(size_t(blocks) * size_t(block) * 3);
   const int slices = std::min(w.pool ? w.pool->size() : 1, blocks);
   t.slice_overlap.assign(size_t(slices), w.max_overlap);
   double* __restrict fx = g.fx.data();
   double* __restrict fy = g.fy.data();
   double* __restrict tq = g.torque.data();
+  const unsigned char* asleep = w.asleep.data();
   auto scatter_blocks = [&](int s) {
     const int b0 = int(std::int64_t(blocks) * s / slices), b1 = int(std::int64_t(blocks) * (s + 1) / slices);
     double max_overlap = t.slice_overlap[s];
@@ -181,6 +156,7 @@ bool grain_grain_blocked(World::Impl& w) {
       std::fill(spill, spill + size_t(block) * 3, 0.0);
       for (int k = t.pair_start[b]; k < t.pair_start[b + 1]; ++k) {
         Pair& c = pairs[k];
+        if (kSleep && (asleep[c.i] & asleep[c.j])) continue;
         if (!law.apply<kRadiusLever, kDamping>(c, max_overlap, f)) continue;
         fx[c.i] += f.fx;
         fy[c.i] += f.fy;
@@ -262,34 +238,53 @@ double grain_bar(World::Impl& w, const std::vector<int>& near, double bar_y, int
   return total;
 }
 
+// Calls f with the three switches of the pair loop as compile-time constants.
+template <class F>
+void with_switches(bool radius_lever, bool damping, bool sleep, F f) {
+  auto sleep_too = [&](auto lever, auto damp) {
+    if (sleep) f(lever, damp, std::true_type{});
+    else f(lever, damp, std::false_type{});
+  };
+  auto damping_too = [&](auto lever) {
+    if (damping) sleep_too(lever, std::true_type{});
+    else sleep_too(lever, std::false_type{});
+  };
+  if (radius_lever) damping_too(std::true_type{});
+  else damping_too(std::false_type{});
+}
+
 }  // namespace
 
-void World::Impl::contact_forces() {
-  const bool radius_lever = params.lever_arm == LeverArm::Radius;
-  const bool damping = params.normal_damping_N_s_per_m > 0;
-  if (any_asleep) {
-    if (radius_lever)
-      damping ? grain_grain_awake<true, true>(*this) : grain_grain_awake<true, false>(*this);
-    else
-      damping ? grain_grain_awake<false, true>(*this) : grain_grain_awake<false, false>(*this);
-  } else {
-    bool done = false;
-    if (blocked_step()) {  // zeroes and writes every grain's sums itself
-      if (radius_lever)
-        done = damping ? grain_grain_blocked<true, true>(*this) : grain_grain_blocked<true, false>(*this);
-      else
-        done = damping ? grain_grain_blocked<false, true>(*this) : grain_grain_blocked<false, false>(*this);
+bool World::Impl::blocked_order() {
+  if (!blocked_step()) return false;
+  BlockedScratch& t = blocked;
+  if (!blocks_valid) {  // after each rebuild: the pair range of each block, and the reach
+    const std::vector<Pair>& list = pairs.pairs();
+    const int blocks = (g.size() + force_block - 1) / force_block;
+    t.pair_start.assign(size_t(blocks) + 1, int(list.size()));
+    t.reach_ok = true;
+    int b = 0;
+    for (size_t k = 0; k < list.size(); ++k) {
+      while (b <= list[k].i / force_block) t.pair_start[b++] = int(k);
+      if (list[k].j / force_block > list[k].i / force_block + 1) t.reach_ok = false;
     }
-    if (!done) {
-      std::fill(g.fx.begin(), g.fx.end(), 0.0);
-      std::fill(g.fy.begin(), g.fy.end(), 0.0);
-      std::fill(g.torque.begin(), g.torque.end(), 0.0);
-      if (radius_lever)
-        damping ? grain_grain<true, true>(*this) : grain_grain<true, false>(*this);
-      else
-        damping ? grain_grain<false, true>(*this) : grain_grain<false, false>(*this);
-    }
+    while (b < blocks) t.pair_start[b++] = int(list.size());
+    t.pair_start[blocks] = int(list.size());
+    blocks_valid = true;
   }
+  return t.reach_ok;
+}
+
+void World::Impl::contact_forces() {
+  with_switches(params.lever_arm == LeverArm::Radius, params.normal_damping_N_s_per_m > 0, any_asleep,
+                [&](auto lever, auto damp, auto sleep) {
+                  // The blocked sum zeroes and writes every grain's sums itself.
+                  if (blocked_step() && grain_grain_blocked<lever(), damp(), sleep()>(*this)) return;
+                  std::fill(g.fx.begin(), g.fx.end(), 0.0);
+                  std::fill(g.fy.begin(), g.fy.end(), 0.0);
+                  std::fill(g.torque.begin(), g.torque.end(), 0.0);
+                  grain_grain<lever(), damp(), sleep()>(*this);
+                });
   const unsigned char* sleepers = any_asleep ? asleep.data() : nullptr;
   if (bars_active) {
     bar_force = grain_bar(*this, near_top, bar_top_y, +1, g.ut_top, sleepers);

@@ -34,11 +34,8 @@ void PairList::rebuild(const std::vector<double>& x, const std::vector<double>& 
     while (old < scratch_.size() && scratch_[old].i < i) ++old;
     for (int j : candidates_) {
       while (old < scratch_.size() && scratch_[old].i == i && scratch_[old].j < j) ++old;
-      Pair p{i, j, 0.0, 0.0};
-      if (old < scratch_.size() && scratch_[old].i == i && scratch_[old].j == j) {
-        p.ut_x = scratch_[old].ut_x;
-        p.ut_y = scratch_[old].ut_y;
-      }
+      Pair p{i, j, 0.0, 0.0, 0.0};
+      if (old < scratch_.size() && scratch_[old].i == i && scratch_[old].j == j) p = scratch_[old];
       pairs_.push_back(p);
     }
   }
@@ -47,7 +44,7 @@ void PairList::rebuild(const std::vector<double>& x, const std::vector<double>& 
 std::vector<ContactRecord> PairList::records() const {
   std::vector<ContactRecord> out;
   for (const Pair& p : pairs_)
-    if (p.ut_x != 0.0 || p.ut_y != 0.0) out.push_back({p.i, p.j, p.ut_x, p.ut_y});
+    if (p.ut_x != 0.0 || p.ut_y != 0.0) out.push_back({p.i, p.j, p.ut_x, p.ut_y, p.ut_signed});
   return out;
 }
 
@@ -58,6 +55,7 @@ void PairList::restore(const std::vector<ContactRecord>& records) {
     if (k < pairs_.size() && pairs_[k].i == r.i && pairs_[k].j == r.j) {
       pairs_[k].ut_x = r.ut_x;
       pairs_[k].ut_y = r.ut_y;
+      pairs_[k].ut_signed = r.ut_signed_m;
     }
   }
 }

@@ -13,6 +13,7 @@ namespace pillar {
 struct Pair {
   int i, j;
   double ut_x, ut_y;  // elastic shear displacement (m); 0 while not in contact
+  double ut_signed;   // u = ut_signed t after each update (m); see shear_update
 };
 
 class PairList {

@@ -7,9 +7,9 @@
 //
 // The choice depends on the state only (positions, velocities, forces), never on the pair list
 // or its skin, so that a resumed run, or one with another skin or thread count, sleeps the same
-// grains and stays identical bit for bit. Against a run without sleeping the difference is
-// round-off: a skipped stuck contact would have had its shear spring re-projected onto the same
-// tangent, which can move |u| by an ulp (bench_sleep measures the bound).
+// grains. And skipping changes nothing at all, bit for bit: a contact with no slip repeats its
+// force exactly (shear_update keeps the signed shear length instead of re-projecting it), and a
+// sleeper's awake neighbours add its pairs in the same order as without sleeping.
 #include <cstring>
 
 #include "world_impl.h"
@@ -48,10 +48,6 @@ void World::Impl::choose_sleepers() {
   const std::vector<Pair>& list = pairs.pairs();
   if (!incidence_valid) {
     incidence.build(n, list.size(), [&](size_t k, int& i, int& j) { i = list[k].i; j = list[k].j; });
-    row_start.assign(size_t(n) + 1, 0);  // the list is sorted by i: row i is [row_start[i], row_start[i+1])
-    for (const Pair& c : list) ++row_start[size_t(c.i) + 1];
-    for (int i = 0; i < n; ++i) row_start[size_t(i) + 1] += row_start[size_t(i)];
-    row_flag.assign(size_t(n), 0);
     incidence_valid = true;
   }
   asleep.resize(size_t(n));
@@ -79,22 +75,6 @@ void World::Impl::choose_sleepers() {
   }
   asleep_count = n - int(awake.size());
   any_asleep = asleep_count > 0;
-  if (!any_asleep) return;
-  // The rows of the pair list (pairs sorted by i) that hold a pair of an awake grain, in order,
-  // so that each awake grain adds its pair forces in the plain loop's order.
-  for (int a : awake) {
-    row_flag[size_t(a)] = 1;
-    for (int e = incidence.start[a]; e < incidence.start[a + 1]; ++e)
-      if (incidence.entries[e] & 1) row_flag[size_t(list[size_t(incidence.entries[e] >> 1)].i)] = 1;
-  }
-  awake_rows.resize(size_t(n));
-  int rows = 0;
-  for (int i = 0; i < n; ++i) {  // branch-free compaction
-    awake_rows[size_t(rows)] = i;
-    rows += row_flag[size_t(i)];
-  }
-  awake_rows.resize(size_t(rows));
-  std::memset(row_flag.data(), 0, size_t(n));
 }
 
 void World::Impl::note_stuck_after_step() {

@@ -56,8 +56,12 @@ void World::Impl::substrate_and_kick() {
     vy[i] += half_dt * fy[i] * inv_m[i];
     om[i] += dt * tq[i] * inv_i[i];
   };
-  if (any_asleep) {  // sleepers stick again with nothing to do (sleep.cpp)
+  if (any_asleep) {  // sleepers stick again (sleep.cpp): back to the zero force of sticking
     for (int a : awake) finish(a);
+    const unsigned char* sleeper = asleep.data();
+    for (int i = 0; i < g.size(); ++i) {
+      if (sleeper[i]) fx[i] = fy[i] = tq[i] = 0.0;
+    }
     return;
   }
   for_grain_slices([&](int i0, int i1, int) {

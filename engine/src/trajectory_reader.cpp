@@ -1,3 +1,4 @@
+#include <cmath>
 #include <algorithm>
 #include <string>
 #include <vector>
@@ -144,13 +145,19 @@ WorldState TrajectoryReader::state(std::int64_t frame) const {
   s.id.assign(ints.begin(), ints.end());
   const std::int64_t first = r.contact_offset[frame], count = r.contact_offset[frame + 1] - first;
   std::vector<std::int32_t> pairs(2 * size_t(count));
-  std::vector<double> shear(2 * size_t(count));
+  const h5::Handle shear_set = r.dataset(layout::kContactShear);
+  const std::vector<hsize_t> shape = h5::row_shape(shear_set.get());
+  const size_t columns = shape.size() == 1 ? size_t(shape[0]) : 0;
+  if (columns != 2 && columns != 3) throw FileError("'" + r.path + "' has contact shear rows of an unknown shape");
+  std::vector<double> shear(columns * size_t(count));
   h5::read_rows(r.dataset(layout::kContactPairs).get(), H5T_NATIVE_INT32, pairs.data(), hsize_t(first), hsize_t(count));
-  h5::read_rows(r.dataset(layout::kContactShear).get(), H5T_NATIVE_DOUBLE, shear.data(), hsize_t(first), hsize_t(count));
+  h5::read_rows(shear_set.get(), H5T_NATIVE_DOUBLE, shear.data(), hsize_t(first), hsize_t(count));
   for (std::int64_t k = 0; k < count; ++k) {
     const int i = pairs[2 * k], j = pairs[2 * k + 1];
     if (i < 0 || j <= i || j >= r.n) throw FileError("'" + r.path + "' has a contact with bad grain indices");
-    s.contacts.push_back({i, j, shear[2 * k], shear[2 * k + 1]});
+    const double* row = shear.data() + columns * size_t(k);
+    // Two columns: a file from before the signed length was stored (derived on restart).
+    s.contacts.push_back({i, j, row[0], row[1], columns == 3 ? row[2] : NAN});
   }
   return s;
 }

@@ -23,6 +23,9 @@ struct TrajectoryWriter::Impl {
   std::vector<Handle> observables;  // value datasets, in layout::kObservables order
   Handle sample_step, sample_time;
   std::int64_t frames = 0;
+  // Columns of the contact shear rows: 3 (ut_x, ut_y, signed length) since the signed length is
+  // stored; 2 in older files, which an append keeps.
+  hsize_t shear_columns = 3;
 
   void open_all();
   void drop_unfinished();
@@ -84,8 +87,9 @@ void create_datasets(hid_t f, hsize_t n) {
   h5::write_attr(cc.get(), "meaning", std::string("contact rows belonging to each frame, in order"));
   Handle cp = h5::create_rows(f, layout::kContactPairs, H5T_NATIVE_INT32, {2}, 8192, true);
   h5::write_attr(cp.get(), "meaning", std::string("grain indices (i < j) of a contact with shear history"));
-  Handle cs = h5::create_rows(f, layout::kContactShear, H5T_NATIVE_DOUBLE, {2}, 8192, true);
+  Handle cs = h5::create_rows(f, layout::kContactShear, H5T_NATIVE_DOUBLE, {3}, 8192, true);
   h5::write_attr(cs.get(), "unit", std::string("m"));
+  h5::write_attr(cs.get(), "columns", std::vector<std::string>{"ut_x", "ut_y", "ut along t = z x n"});
   Handle fs = h5::create_rows(f, layout::kFrameScalars, H5T_NATIVE_DOUBLE, {2}, 256, false);
   h5::write_attr(fs.get(), "columns", std::vector<std::string>{"bar_work [J]", "bar_force [N]"});
   Handle fc = h5::create_rows(f, layout::kFrameComplete, H5T_NATIVE_INT64, {}, 256, false);
@@ -119,6 +123,8 @@ void TrajectoryWriter::Impl::open_all() {
   contact_count = h5::open_dataset(f, layout::kContactCount);
   contact_pairs = h5::open_dataset(f, layout::kContactPairs);
   contact_shear = h5::open_dataset(f, layout::kContactShear);
+  const std::vector<hsize_t> shape = h5::row_shape(contact_shear.get());
+  shear_columns = shape.empty() ? 1 : shape[0];
   frame_scalars = h5::open_dataset(f, layout::kFrameScalars);
   frame_complete = h5::open_dataset(f, layout::kFrameComplete);
   observables.clear();
@@ -217,6 +223,7 @@ void TrajectoryWriter::write_frame(const WorldState& s) {
   for (const ContactRecord& c : s.contacts) {
     pairs.insert(pairs.end(), {c.i, c.j});
     shear.insert(shear.end(), {c.ut_x, c.ut_y});
+    if (w.shear_columns == 3) shear.push_back(c.ut_signed_m);
   }
   const std::int64_t count = std::int64_t(s.contacts.size());
   h5::append_rows(w.contact_pairs.get(), H5T_NATIVE_INT32, pairs.data(), hsize_t(count));

@@ -36,6 +36,9 @@ struct World::Impl {
   bool blocks_valid = false;
   BlockedScratch blocked;
   bool blocked_step() const { return g.size() >= threaded_min_grains; }
+  // Whether this step's force sum runs in blocks (also readying the block ranges after a
+  // rebuild): blocked_step(), and no pair reaches beyond the next block.
+  bool blocked_order();
   // Threads need two blocks at least: with one, only the per-grain stages would split, and at
   // that size waking the workers costs more than it saves (measured at N = 4000).
   bool threaded_step() const { return blocked_step() && g.size() > force_block && pool && pool->size() > 1; }
@@ -53,18 +56,16 @@ struct World::Impl {
   // Sleeping grains (model.md §5, exact; sleep.cpp). `forces_trusted`: the force arrays hold
   // the engine's own post-substrate sums of the last step (false for a fresh state or after an
   // edit), which is what lets a zero force and velocity mean "stuck". While any grain sleeps the
-  // step works on lists: `moving` (may drift), `awake` (gets forces) and `awake_rows`
-  // (the rows of the pair list holding a pair of an awake grain).
+  // step works on lists: `moving` (may drift) and `awake` (gets forces).
   bool sleeping = true;
   bool forces_trusted = false;
   bool any_asleep = false;    // this step runs on the awake grains only
   bool moving_valid = false;  // `moving` and `stuck` describe the last step's result
   int asleep_count = 0;
   std::int64_t asleep_grain_steps = 0;  // sum of asleep_count over the steps of this World
-  std::vector<unsigned char> stuck, asleep, row_flag;
-  std::vector<int> moving, awake, awake_rows;
-  Incidence incidence;      // each grain's pairs, built on demand after a rebuild
-  std::vector<int> row_start;  // with it: the pairs of each i (the list is sorted by i)
+  std::vector<unsigned char> stuck, asleep;
+  std::vector<int> moving, awake;
+  Incidence incidence;  // each grain's pairs, built on demand after a rebuild
   bool incidence_valid = false;
   double disp2_bound = 0;  // bound on the squared displacement of any grain since the rebuild
 

@@ -1,11 +1,13 @@
 // bench_sleep: the saving and the exactness of sleeping grains (model.md §5) in plastic flow.
 // For each N: compress the pillar past yield (strain 0.02, bar speed-up 1000), then run the same
-// steps at the study's dt and v_c twice from that state, without and with sleeping, and compare.
+// steps at the study's dt and v_c (or --speedup S) twice from that state, without and with
+// sleeping, and compare.
 // Prints CSV:
 //   n,steps,threads,wall_plain_s,wall_sleep_s,speedup,mean_asleep_fraction,max_dx_D,max_dv_over_vc
 // max_dx_D is the largest difference of any grain's position between the two runs, in D, after
-// the last step; on stderr the same difference every tenth of the run shows how it grows.
-// Usage: bench_sleep [--n 1000,4000] [--steps 100000] [--speedup 1] [--threads 1] [--packings DIR]
+// the last step (sleeping is exact: it should be 0); on stderr the same every tenth of the run.
+// Usage: bench_sleep [--n 1000,4000] [--steps 100000] [--speedup 1] [--pre-strain 0.02] [--threads 1]
+//                    [--packings DIR]
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -30,6 +32,7 @@ int main(int argc, char** argv) {
   long steps = 100000;
   int threads = 1;
   double speedup = 1;  // bar speed-up of the compared runs
+  double pre_strain = 0.02;  // reached first with a bar speed-up of 1000
   std::string dir = "bench-packings";
   for (int k = 1; k + 1 < argc; k += 2) {
     if (!std::strcmp(argv[k], "--n")) sizes = bench::int_list(argv[k + 1]);
@@ -37,6 +40,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[k], "--threads")) threads = std::atoi(argv[k + 1]);
     else if (!std::strcmp(argv[k], "--packings")) dir = argv[k + 1];
     else if (!std::strcmp(argv[k], "--speedup")) speedup = std::atof(argv[k + 1]);
+    else if (!std::strcmp(argv[k], "--pre-strain")) pre_strain = std::atof(argv[k + 1]);
   }
   std::printf("n,steps,threads,wall_plain_s,wall_sleep_s,speedup,mean_asleep_fraction,max_dx_D,max_dv_over_vc\n");
   for (int n : sizes) {
@@ -45,7 +49,7 @@ int main(int argc, char** argv) {
     p.n_grains = n;
     p.bar_speedup = 1000;
     pillar::World pre(p, packing);
-    pre.advance(pillar::RunPlan::steps_for_strain(p, pre.height0_m(), 0.02));
+    pre.advance(pillar::RunPlan::steps_for_strain(p, pre.height0_m(), pre_strain));
     pillar::WorldState s = pre.state();
     s.params.bar_speedup = speedup;
     s.bar_top_y0_m = pre.bar_top_y_m() + s.params.bar_velocity_m_per_s() * s.params.dt_s * double(s.step);

@@ -1,6 +1,6 @@
 // Sleeping grains (model.md §5): a stuck grain touching only stuck grains is skipped. It must be
-// woken by whatever would change its force, change results by round-off at most, and keep every
-// exactness promise of the engine (restart, skin, threads) while grains sleep.
+// woken by whatever would change its force, change no result at all (bit for bit), and keep
+// every exactness promise of the engine (restart, skin, threads) while grains sleep.
 #include <QtTest>
 
 #include <algorithm>
@@ -17,9 +17,19 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
 }
 
 bool same_state(const pillar::WorldState& a, const pillar::WorldState& b) {
+  bool same_contacts = a.contacts.size() == b.contacts.size();
+  for (size_t k = 0; same_contacts && k < a.contacts.size(); ++k) {
+    const pillar::ContactRecord &p = a.contacts[k], &q = b.contacts[k];
+    same_contacts = p.i == q.i && p.j == q.j && std::memcmp(&p.ut_x, &q.ut_x, sizeof p.ut_x) == 0 &&
+                    std::memcmp(&p.ut_y, &q.ut_y, sizeof p.ut_y) == 0 &&
+                    std::memcmp(&p.ut_signed_m, &q.ut_signed_m, sizeof p.ut_signed_m) == 0;
+  }
   return a.step == b.step && same_bits(a.x_m, b.x_m) && same_bits(a.y_m, b.y_m) &&
-         same_bits(a.vx_m_per_s, b.vx_m_per_s) && same_bits(a.omega_rad_per_s, b.omega_rad_per_s) &&
-         same_bits(a.fx_N, b.fx_N) && a.bar_work_J == b.bar_work_J && a.contacts.size() == b.contacts.size();
+         same_bits(a.vx_m_per_s, b.vx_m_per_s) && same_bits(a.vy_m_per_s, b.vy_m_per_s) &&
+         same_bits(a.omega_rad_per_s, b.omega_rad_per_s) && same_bits(a.fx_N, b.fx_N) &&
+         same_bits(a.fy_N, b.fy_N) && same_bits(a.torque_N_m, b.torque_N_m) &&
+         same_bits(a.ut_top_m, b.ut_top_m) && same_bits(a.ut_bottom_m, b.ut_bottom_m) &&
+         a.bar_work_J == b.bar_work_J && a.bar_force_N == b.bar_force_N && same_contacts;
 }
 
 // Runs `steps` steps and returns the largest asleep count seen.
@@ -30,12 +40,6 @@ int advance_counting(pillar::World& w, long steps) {
     most = std::max(most, w.asleep_count());
   }
   return most;
-}
-
-double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
-  double worst = 0;
-  for (size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
-  return worst;
 }
 
 pillar::Params with_grain_friction(int n) {
@@ -85,29 +89,37 @@ class TstSleeping : public QObject {
     QVERIFY(w.x()[0] > 0.0);
   }
 
-  // A compressed pillar: many grains sleep, and the positions stay within round-off of the
-  // plain run. The bound, 1e-9 D, is far above the measured difference (printed) and far below
-  // anything a figure could show.
-  void sleepingChangesAPillarByRoundOffOnly() {
+  // A compressed pillar: many grains sleep, and the whole state (positions, velocities,
+  // forces, shear history) stays equal to the plain run's bit for bit, at every step.
+  void sleepingChangesNothingInAPillar() {
     const pillar::Params p = scenes::fast_compression(300, 20);
     pillar::World sleepy(p, scenes::pillar_packing(300, 5)), plain(p, scenes::pillar_packing(300, 5));
     plain.set_sleeping(false);
     double asleep_sum = 0;
     const long steps = 30000;
-    for (long k = 0; k < steps; ++k) {
+    for (long k = 1; k <= steps; ++k) {
       sleepy.step();
       plain.step();
       asleep_sum += sleepy.asleep_count();
+      if (k % 1000 == 0) QVERIFY2(same_state(sleepy.state(), plain.state()), qPrintable(QString("differs at step %1").arg(k)));
     }
     const double mean_asleep = asleep_sum / (double(steps) * 300);
-    const double dx = std::max(max_difference(sleepy.x(), plain.x()), max_difference(sleepy.y(), plain.y())) /
-                      p.diameter_large_m;
-    qInfo("strain %.4f, mean asleep fraction %.3f, largest position difference %.3g D", sleepy.strain(),
-          mean_asleep, dx);
+    qInfo("strain %.4f, mean asleep fraction %.3f", sleepy.strain(), mean_asleep);
     QVERIFY(sleepy.strain() > 0.003);
     QVERIFY2(mean_asleep > 0.2, "too few grains slept for the test to mean anything");
-    QVERIFY(dx < 1e-9);
     QCOMPARE(plain.asleep_count(), 0);
+  }
+
+  // The same with the blocked force sum on three threads (three blocks at N = 300).
+  void sleepingChangesNothingInTheBlockedSum() {
+    const pillar::Params p = scenes::fast_compression(300, 20);
+    pillar::World sleepy(p, scenes::pillar_packing(300, 5)), plain(p, scenes::pillar_packing(300, 5));
+    plain.set_sleeping(false);
+    for (pillar::World* w : {&sleepy, &plain}) w->set_threads(3, 0, 128);
+    QVERIFY(advance_counting(sleepy, 15000) > 100);
+    plain.advance(15000);
+    QVERIFY(sleepy.force_sum_blocked());
+    QVERIFY(same_state(sleepy.state(), plain.state()));
   }
 
   // Which grains sleep depends on the state only: a restart from a state in which grains sleep
@@ -130,12 +142,14 @@ class TstSleeping : public QObject {
     QVERIFY(other_skin.profile().rebuilds != whole.profile().rebuilds);
     QVERIFY(same_bits(other_skin.x(), whole.x()) && same_bits(other_skin.vx(), whole.vx()));
 
-    for (int threads : {2, 3}) {
+    std::vector<pillar::WorldState> ends;
+    for (int threads : {1, 2, 3}) {
       pillar::World threaded(p, scenes::pillar_packing(300, 5));
-      threaded.set_threads(threads, 0, 128);  // blocked and threaded whenever none sleeps
-      threaded.advance(20000);
-      QVERIFY(same_state(whole.state(), threaded.state()));
+      threaded.set_threads(threads, 0, 128);  // blocked (3 blocks) and threaded even at N = 300
+      QVERIFY(advance_counting(threaded, 20000) > 100);
+      ends.push_back(threaded.state());
     }
+    QVERIFY(same_state(ends[0], ends[1]) && same_state(ends[0], ends[2]));
   }
 };
 

@@ -60,6 +60,7 @@ class TstTrajectory : public QObject {
       for (size_t k = 0; k < s.contacts.size(); ++k) {
         QCOMPARE(s.contacts[k].i, e.contacts[k].i);
         QCOMPARE(s.contacts[k].ut_x, e.contacts[k].ut_x);
+        QCOMPARE(s.contacts[k].ut_signed_m, e.contacts[k].ut_signed_m);  // a resting contact's exact force
       }
       QCOMPARE(s.bar_work_J, e.bar_work_J);
     }

@@ -92,10 +92,9 @@ class World {
   bool force_sum_blocked() const;
 
   // Sleeping grains (model.md §5; on by default): a grain stuck to the substrate and touching
-  // only stuck grains is skipped until something it touches moves. Exact up to round-off against
-  // a run without it (bench_sleep measures the bound); resumed runs and any skin or thread count
-  // sleep the same grains, so those stay bit-identical. Edits (set_velocity, external forces,
-  // remove_bars, or wake_all) wake everything for one step.
+  // only stuck grains is skipped until something it touches moves. The trajectory is the same
+  // as without it, bit for bit (tst_sleeping, bench_sleep). Edits (set_velocity, external
+  // forces, remove_bars, or wake_all) wake everything for one step.
   void set_sleeping(bool on);
   bool sleeping() const;
   int asleep_count() const;  // grains asleep in the last step

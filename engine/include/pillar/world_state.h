@@ -12,6 +12,10 @@ namespace pillar {
 struct ContactRecord {
   int i, j;            // grain indices, i < j
   double ut_x, ut_y;   // Cundall-Strack elastic shear displacement (m)
+  // Its signed length along the tangent t = z x n (m), as the contact law last computed it (so
+  // that a contact at rest repeats its force bit for bit after a restart). NaN: not known (a
+  // file from before it was stored); then it is derived from ut and the positions on restart.
+  double ut_signed_m = 0;
 };
 
 struct WorldState {

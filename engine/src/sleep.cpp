@@ -10,6 +10,7 @@
 // grains. And skipping changes nothing at all, bit for bit: a contact with no slip repeats its
 // force exactly (shear_update keeps the signed shear length instead of re-projecting it), and a
 // sleeper's awake neighbours add its pairs in the same order as without sleeping.
+#include <algorithm>
 #include <cstring>
 
 #include "world_impl.h"
@@ -17,6 +18,10 @@
 namespace pillar {
 
 namespace {
+
+// Measured with bench_sleep (N = 1000): below about this fraction asleep, the plain step is faster.
+constexpr double kWorthwhileAsleepFraction = 0.3;
+constexpr int kPauseSteps = 200;
 
 bool in_contact(const GrainState& g, const Pair& c) {
   const double dx = g.x[c.i] - g.x[c.j], dy = g.y[c.i] - g.y[c.j];
@@ -31,7 +36,8 @@ void World::Impl::choose_sleepers() {
   const bool possible = sleeping && forces_trusted && params.mu_substrate > 0 && params.gravity_m_per_s2 > 0;
   asleep_count = 0;
   any_asleep = false;
-  if (!possible) {
+  if (!possible || sleep_pause_steps > 0) {
+    sleep_pause_steps = std::max(0, sleep_pause_steps - 1);
     moving_valid = false;
     return;
   }
@@ -75,6 +81,14 @@ void World::Impl::choose_sleepers() {
   }
   asleep_count = n - int(awake.size());
   any_asleep = asleep_count > 0;
+  // With few sleepers the lists cost more than they save: step every grain for a while. Both
+  // ways give the same bits, so when to look again is only a matter of speed.
+  if (asleep_count < kWorthwhileAsleepFraction * n) {
+    asleep_count = 0;
+    any_asleep = false;
+    moving_valid = false;
+    sleep_pause_steps = kPauseSteps;
+  }
 }
 
 void World::Impl::note_stuck_after_step() {

@@ -61,7 +61,8 @@ struct World::Impl {
   bool forces_trusted = false;
   bool any_asleep = false;    // this step runs on the awake grains only
   bool moving_valid = false;  // `moving` and `stuck` describe the last step's result
-  int asleep_count = 0;
+  int asleep_count = 0;         // grains skipped in this step
+  int sleep_pause_steps = 0;    // steps on every grain before sleepers are looked for again
   std::int64_t asleep_grain_steps = 0;  // sum of asleep_count over the steps of this World
   std::vector<unsigned char> stuck, asleep;
   std::vector<int> moving, awake;

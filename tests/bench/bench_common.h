@@ -51,6 +51,14 @@ inline std::vector<int> int_list(const char* text) {
   return out;
 }
 
+// "1e-5,2e-5" -> {1e-5, 2e-5}.
+inline std::vector<double> double_list(const char* text) {
+  std::vector<double> out;
+  std::stringstream s(text);
+  for (std::string item; std::getline(s, item, ',');) out.push_back(std::atof(item.c_str()));
+  return out;
+}
+
 inline double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }

@@ -4,6 +4,10 @@
 //   n,ns_per_grain_step,contacts_per_grain,peak_mb
 // peak_mb is the process's peak resident memory after that N (packing generation included).
 // Usage: bench_engine [--n 1000,4000,16000] [--steps 3000] [--packings DIR] [--skin D] [--threads 1,2]
+//                     [--lever radius] [--lammps-data DIR]
+// --lever radius uses LAMMPS's lever arm (gran/hooke/history); --lammps-data writes the state the
+// timing starts from as DIR/pillar_<n>.data for LAMMPS (tests/bench/lammps/in.pillar), so that
+// tests/bench/lammps/compare.sh times both codes on the same pillar in one run.
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -11,6 +15,7 @@
 #include <vector>
 
 #include "bench_common.h"
+#include "lammps_data.h"
 #include "pillar/run_plan.h"
 #include "pillar/world.h"
 
@@ -20,6 +25,8 @@ int main(int argc, char** argv) {
   std::string dir = "bench-packings";
   double skin_D = pillar::Params{}.skin_over_D;
   std::vector<int> thread_counts{1};
+  bool radius_lever = false;
+  std::string lammps_dir;
   for (int k = 1; k + 1 < argc; k += 2) {
     if (!std::strcmp(argv[k], "--n")) {
       sizes = bench::int_list(argv[k + 1]);
@@ -31,6 +38,10 @@ int main(int argc, char** argv) {
       thread_counts = bench::int_list(argv[k + 1]);
     } else if (!std::strcmp(argv[k], "--skin")) {
       skin_D = std::atof(argv[k + 1]);
+    } else if (!std::strcmp(argv[k], "--lever")) {
+      radius_lever = !std::strcmp(argv[k + 1], "radius");
+    } else if (!std::strcmp(argv[k], "--lammps-data")) {
+      lammps_dir = argv[k + 1];
     }
   }
   // With --threads the rows also give the thread count and the largest difference in x (in D)
@@ -44,6 +55,7 @@ int main(int argc, char** argv) {
     p.n_grains = n;
     p.bar_speedup = 1000;
     p.skin_over_D = skin_D;
+    if (radius_lever) p.lever_arm = pillar::LeverArm::Radius;
     pillar::World world(p, packing);
     const auto t_pre = std::chrono::steady_clock::now();
     world.advance(pillar::RunPlan::steps_for_strain(p, world.height0_m(), 0.02));
@@ -54,6 +66,7 @@ int main(int argc, char** argv) {
     s.params.bar_speedup = 1;
     // Keep the bar where it is: the bar position is computed from the step count and speed.
     s.bar_top_y0_m = world.bar_top_y_m() + s.params.bar_velocity_m_per_s() * s.params.dt_s * double(s.step);
+    if (!lammps_dir.empty()) bench::write_lammps_data(lammps_dir + "/pillar_" + std::to_string(n) + ".data", s);
     std::vector<double> x_reference;  // final positions of the first thread count
     for (int threads : thread_counts) {
       pillar::World flow(s);

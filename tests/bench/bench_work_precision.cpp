@@ -1,0 +1,242 @@
+// bench_work_precision: run time against error for the two approximate levers of model.md §5, a
+// larger time step dt and the bar speed-up S, on the N = 1000 pillar (sleeping on: it is exact).
+//
+// The reference is the study's dt and v_c (S = 1). The dynamics are chaotic, so runs are
+// compared by statistics, and the noise floor of each statistic is what replicas of the
+// reference whose grains start 1e-9 D apart give: each replica against the mean of the others,
+// the largest of them. Every (dt, S) of the sweep runs once and is compared with the mean of
+// the replicas. Statistics (relative errors):
+//   curve   RMS over 20 strain bins of the difference of the binned stress-strain curves,
+//           over the reference's flow stress;
+//   flow    the mean stress over the last three quarters of the strain;
+//   shape   RMS difference of the left and right edges of the pillar at the end, per slab of
+//           one D, over W0;
+//   d2min   the mean D2min over four windows of (8/15) R/v_c in the second half.
+// Writes <out>.csv (header dt_s,speedup,wall_s,...; one row per replica and per setting),
+// <out>.png and .pdf (run time against the largest relative error), and names on stdout the
+// fastest settings within the noise floor (every statistic within its floor) and within 2 %.
+// Usage: bench_work_precision [--strain 0.2] [--replicas 3] [--dt 1e-5,2e-5,...] [--speedup 1,10,100,1000]
+//                             [--n 1000] [--packings DIR] [--out work_precision] [--threads 0]
+#include <QApplication>
+
+#include <cstring>
+#include <fstream>
+#include <iostream>
+
+#include "bench_common.h"
+#include "plot_figure.h"
+#include "protocol_run.h"
+
+namespace {
+
+struct Errors {
+  double curve = NAN, flow = NAN, shape = NAN, d2min = NAN;
+  double largest() const { return std::max({curve, flow, shape, d2min}); }
+};
+
+// The mean of several results: the reference a run is compared with.
+struct Reference {
+  std::vector<double> stress_bins;
+  double flow_stress = 0, mean_d2min_R2 = 0;
+  std::vector<double> left, right;  // per slab, W0
+};
+
+Reference mean_of(const std::vector<const bench::ProtocolResult*>& runs) {
+  Reference ref;
+  const size_t bins = runs.front()->stress_bins.size();
+  size_t slabs = runs.front()->boundary.left_over_W0.size();
+  for (const auto* r : runs) slabs = std::min(slabs, r->boundary.left_over_W0.size());
+  ref.stress_bins.assign(bins, 0.0);
+  ref.left.assign(slabs, 0.0);
+  ref.right.assign(slabs, 0.0);
+  const double k = 1.0 / double(runs.size());
+  for (const auto* r : runs) {
+    for (size_t b = 0; b < bins; ++b) ref.stress_bins[b] += k * r->stress_bins[b];
+    for (size_t s = 0; s < slabs; ++s) {
+      ref.left[s] += k * r->boundary.left_over_W0[s];
+      ref.right[s] += k * r->boundary.right_over_W0[s];
+    }
+    ref.flow_stress += k * r->flow_stress;
+    ref.mean_d2min_R2 += k * r->mean_d2min_R2;
+  }
+  return ref;
+}
+
+Errors errors(const bench::ProtocolResult& run, const Reference& ref) {
+  Errors e;
+  if (!run.stable) return e;
+  double sum = 0;
+  int count = 0;
+  for (size_t b = 0; b < ref.stress_bins.size() && b < run.stress_bins.size(); ++b) {
+    if (!std::isfinite(run.stress_bins[b]) || !std::isfinite(ref.stress_bins[b])) continue;
+    const double d = run.stress_bins[b] - ref.stress_bins[b];
+    sum += d * d;
+    ++count;
+  }
+  e.curve = count > 0 ? std::sqrt(sum / count) / ref.flow_stress : NAN;
+  e.flow = std::abs(run.flow_stress - ref.flow_stress) / ref.flow_stress;
+  sum = 0;
+  count = 0;
+  const auto& b = run.boundary;
+  for (size_t s = 0; s < ref.left.size() && s < b.left_over_W0.size(); ++s) {
+    const double dl = b.left_over_W0[s] - ref.left[s], dr = b.right_over_W0[s] - ref.right[s];
+    sum += 0.5 * (dl * dl + dr * dr);
+    ++count;
+  }
+  e.shape = count > 0 ? std::sqrt(sum / count) : NAN;
+  e.d2min = std::abs(run.mean_d2min_R2 - ref.mean_d2min_R2) / ref.mean_d2min_R2;
+  return e;
+}
+
+struct Row {
+  double dt_s, speedup, wall_s;
+  bool stable;
+  Errors err;
+  bool replica;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  qputenv("QT_QPA_PLATFORM", "offscreen");
+  QApplication app(argc, argv);  // the plot is drawn with QCustomPlot
+  int n = 1000, replicas = 3, threads = 0;
+  double strain = 0.2;
+  std::string dir = "bench-packings", out = "work_precision";
+  pillar::Params study;
+  const double limit = study.dt_stability_limit_s();
+  std::vector<double> dts;
+  for (double dt = study.dt_s; dt <= 0.5 * limit; dt *= 2) dts.push_back(dt);
+  dts.push_back(0.9 * limit);
+  std::vector<double> speedups{1, 10, 100, 1000};
+  for (int k = 1; k + 1 < argc; k += 2) {
+    const char* key = argv[k];
+    const char* value = argv[k + 1];
+    if (!std::strcmp(key, "--strain")) strain = std::atof(value);
+    else if (!std::strcmp(key, "--replicas")) replicas = std::max(2, std::atoi(value));
+    else if (!std::strcmp(key, "--dt")) dts = bench::double_list(value);
+    else if (!std::strcmp(key, "--speedup")) speedups = bench::double_list(value);
+    else if (!std::strcmp(key, "--n")) n = std::atoi(value);
+    else if (!std::strcmp(key, "--packings")) dir = value;
+    else if (!std::strcmp(key, "--out")) out = value;
+    else if (!std::strcmp(key, "--threads")) threads = std::atoi(value);
+    else {
+      std::cerr << "unknown option " << key << " (see the comment at the top of bench_work_precision.cpp)\n";
+      return 2;
+    }
+  }
+  const pillar::Packing packing = bench::cached_packing(n, 1, dir);
+  study.n_grains = n;
+  const int bins = 20;
+  std::cerr << "reference: " << replicas << " replicas at dt = " << study.dt_s << " s, S = 1, to strain " << strain << "\n";
+  std::vector<bench::ProtocolResult> reps;
+  for (int r = 0; r < replicas; ++r) {
+    reps.push_back(bench::run_protocol(study, bench::perturbed(packing, r, study.diameter_large_m), strain, bins, threads));
+    std::cerr << "  replica " << r << ": " << reps.back().wall_s << " s, flow stress " << reps.back().flow_stress
+              << " m g mu / D\n";
+  }
+  std::vector<Row> rows;
+  Errors floor;  // the noise floor: the largest leave-one-out error of the replicas
+  double reference_wall = 0;
+  for (int r = 0; r < replicas; ++r) {
+    std::vector<const bench::ProtocolResult*> others;
+    for (int q = 0; q < replicas; ++q)
+      if (q != r) others.push_back(&reps[q]);
+    const Errors e = errors(reps[r], mean_of(others));
+    floor.curve = std::isnan(floor.curve) ? e.curve : std::max(floor.curve, e.curve);
+    floor.flow = std::isnan(floor.flow) ? e.flow : std::max(floor.flow, e.flow);
+    floor.shape = std::isnan(floor.shape) ? e.shape : std::max(floor.shape, e.shape);
+    floor.d2min = std::isnan(floor.d2min) ? e.d2min : std::max(floor.d2min, e.d2min);
+    rows.push_back({study.dt_s, 1.0, reps[r].wall_s, true, e, true});
+    reference_wall += reps[r].wall_s / replicas;
+  }
+  std::vector<const bench::ProtocolResult*> all;
+  for (const auto& r : reps) all.push_back(&r);
+  const Reference ref = mean_of(all);
+  for (double s : speedups) {
+    for (double dt : dts) {
+      if (s == 1 && dt == study.dt_s) continue;  // the reference itself
+      pillar::Params p = study;
+      p.dt_s = dt;
+      p.bar_speedup = s;
+      const bench::ProtocolResult run = bench::run_protocol(p, packing, strain, bins, threads);
+      rows.push_back({dt, s, run.wall_s, run.stable, errors(run, ref), false});
+      std::cerr << "  dt = " << dt << " s, S = " << s << ": " << run.wall_s << " s"
+                << (run.stable ? "" : "  (stopped: " + run.failure + ")") << ", largest error "
+                << rows.back().err.largest() << "\n";
+    }
+  }
+  const auto x_noise = [&](double v, double f) { return f > 0 ? v / f : NAN; };
+  std::ofstream csv(out + ".csv");
+  const char* header =
+      "dt_s,speedup,wall_s,wall_over_reference,stable,curve_err,curve_x_noise,flow_err,flow_x_noise,"
+      "shape_err,shape_x_noise,d2min_err,d2min_x_noise,largest_err,largest_x_noise,kind\n";
+  csv << header;
+  std::cout << header;
+  const Row* fastest_floor = nullptr;
+  const Row* fastest_2pc = nullptr;
+  for (const Row& r : rows) {
+    const Errors& e = r.err;
+    const double worst_x = std::max({x_noise(e.curve, floor.curve), x_noise(e.flow, floor.flow),
+                                     x_noise(e.shape, floor.shape), x_noise(e.d2min, floor.d2min)});
+    char line[512];
+    std::snprintf(line, sizeof line, "%.4g,%g,%.4g,%.4g,%d,%.4g,%.3g,%.4g,%.3g,%.4g,%.3g,%.4g,%.3g,%.4g,%.3g,%s\n",
+                  r.dt_s, r.speedup, r.wall_s, r.wall_s / reference_wall, r.stable ? 1 : 0, e.curve,
+                  x_noise(e.curve, floor.curve), e.flow, x_noise(e.flow, floor.flow), e.shape,
+                  x_noise(e.shape, floor.shape), e.d2min, x_noise(e.d2min, floor.d2min), e.largest(), worst_x,
+                  r.replica ? "replica" : "sweep");
+    csv << line;
+    std::cout << line;
+    if (r.replica || !r.stable) continue;
+    if (worst_x <= 1.0 && (!fastest_floor || r.wall_s < fastest_floor->wall_s)) fastest_floor = &r;
+    if (e.largest() <= 0.02 && (!fastest_2pc || r.wall_s < fastest_2pc->wall_s)) fastest_2pc = &r;
+  }
+  auto describe = [&](const Row* r) {
+    if (!r) return std::string("none of the settings");
+    char text[160];
+    std::snprintf(text, sizeof text, "dt = %g s, S = %g: %.1f s (%.4f of the reference's %.1f s)", r->dt_s,
+                  r->speedup, r->wall_s, r->wall_s / reference_wall, reference_wall);
+    return std::string(text);
+  };
+  std::cout << "# noise floor (relative): curve " << floor.curve << ", flow " << floor.flow << ", shape "
+            << floor.shape << ", d2min " << floor.d2min << "\n";
+  std::cout << "# fastest within the noise floor: " << describe(fastest_floor) << "\n";
+  std::cout << "# fastest within 2 %: " << describe(fastest_2pc) << "\n";
+
+  report::PlotSpec plot("Work-precision, N = " + QString::number(n) + ", strain 0 to " + QString::number(strain),
+                        "wall time [s]", "largest relative error", true, true);
+  for (size_t k = 0; k < speedups.size(); ++k) {
+    std::vector<double> x, y;
+    for (const Row& r : rows)
+      if (!r.replica && r.stable && r.speedup == speedups[k] && r.err.largest() > 0) {
+        x.push_back(r.wall_s);
+        y.push_back(r.err.largest());
+      }
+    plot.series.emplace_back("S = " + QString::number(speedups[k]) + " (dt up the line)", x, y,
+                             report::Series::Line, report::palette(int(k)), 1.5);
+    plot.series.emplace_back("", x, y, report::Series::Points, report::palette(int(k)), 7);
+  }
+  std::vector<double> rx, ry;
+  for (const Row& r : rows)
+    if (r.replica) {
+      rx.push_back(r.wall_s);
+      ry.push_back(r.err.largest());
+    }
+  plot.series.emplace_back("replicas of the reference (noise)", rx, ry, report::Series::Points, QColor(0, 0, 0), 9);
+  double lo = 1e30, hi = 0;
+  for (const Row& r : rows) {
+    lo = std::min(lo, r.wall_s);
+    hi = std::max(hi, r.wall_s);
+  }
+  plot.series.emplace_back("2 %", std::vector<double>{lo, hi}, std::vector<double>{0.02, 0.02},
+                           report::Series::Line, QColor(150, 150, 150), 1.0);
+  plot.notes << QString::fromStdString("within the noise floor: " + describe(fastest_floor))
+             << QString::fromStdString("within 2 %: " + describe(fastest_2pc));
+  QString error;
+  if (!report::save_plot(plot, QString::fromStdString(out), &error)) {
+    std::cerr << "cannot write the plot: " << error.toStdString() << "\n";
+    return 1;
+  }
+  std::cerr << "wrote " << out << ".csv, " << out << ".png and " << out << ".pdf\n";
+  return 0;
+}

@@ -61,6 +61,7 @@ target_link_libraries(pillarlab-cli PRIVATE pillar_engine pillar_report pillar_r
 set(CMAKE_AUTOMOC ON)
 add_library(pillar_gui STATIC
   sim/sim_worker.cpp
+  sim/work_precision_table.cpp
   ui/affine_local.cpp
   ui/viewport_widget.cpp
   ui/plot_panel.cpp

@@ -1,9 +1,11 @@
 // pillarlab: the desktop app. Options (all optional):
-//   --n N --seed S --speedup S     the first run (default: the study's N = 1000 pillar, S = 100)
+//   --n N --seed S --speedup S --dt DT   the first run (default: the study's N = 1000 pillar, with
+//                                  the fastest dt and S within the noise floor, see README)
 //   --play                         start compressing at once
 //   --field NAME                   species, v, j2, d2min, fn, ft, friction
 //   --inspect K                    select grain K for the inspector
 //   --presentation                 start in presentation mode
+//   --panel NAME                   plots, parameters or inspector
 //   --screenshot FILE --after-steps K   grab the window once K steps have run, then quit
 // `pillarlab --headless <command> ...` is pillarlab-cli (run, render, ...): no display is opened.
 #include <QApplication>
@@ -21,6 +23,7 @@
 #include "main_window.h"
 #include "pillar/errors.h"
 #include "scene_builder.h"
+#include "work_precision_table.h"
 
 namespace {
 // Replaces this process with pillarlab-cli from the same directory, before any Qt display code.
@@ -48,16 +51,27 @@ int main(int argc, char** argv) {
   QCommandLineParser parser;
   parser.addHelpOption();
   parser.addOptions({{"n", "number of grains", "N", "1000"}, {"seed", "packing seed", "S", "1"},
-                     {"speedup", "bar speed-up", "S", "100"}, {"play", "start compressing at once"},
+                     {"speedup", "bar speed-up (default: the fastest within the noise floor)", "S"},
+                     {"dt", "time step in s (default: the fastest within the noise floor)", "DT"},
+                     {"play", "start compressing at once"},
                      {"field", "colour field", "NAME", "v"}, {"screenshot", "grab the window to FILE", "FILE"},
                      {"after-steps", "steps before the screenshot", "K", "300"},
                      {"inspect", "select grain K for the inspector", "K"},
-                     {"presentation", "start in presentation mode (full screen, view and curve side by side)"}});
+                     {"presentation", "start in presentation mode (full screen, view and curve side by side)"},
+                     {"panel", "the side panel to show: plots, parameters or inspector", "NAME", "plots"}});
   parser.process(app);
   pillar::Params p;
   p.n_grains = parser.value("n").toInt();
   p.seed = parser.value("seed").toULongLong();
-  p.bar_speedup = parser.value("speedup").toDouble();
+  // Defaults: the fastest setting whose error bench_work_precision found within the noise floor
+  // of the study's own settings (model.md §5), or within 2 % if none is; S = 100 without a table.
+  p.bar_speedup = 100;
+  if (const auto best = sim::WorkPrecisionTable::builtin().default_setting()) {
+    p.bar_speedup = best->speedup;
+    p.dt_s = best->dt_s;
+  }
+  if (parser.isSet("speedup")) p.bar_speedup = parser.value("speedup").toDouble();
+  if (parser.isSet("dt")) p.dt_s = parser.value("dt").toDouble();
   try {
     pillar::validate(p);
   } catch (const pillar::ParamError& e) {
@@ -69,6 +83,7 @@ int main(int argc, char** argv) {
   window.show();
   if (parser.isSet("inspect")) window.viewport().select_grain(parser.value("inspect").toInt());
   if (parser.isSet("presentation")) window.set_presentation(true);
+  window.show_panel(parser.value("panel"));
   if (parser.isSet("play")) window.toggle_play();
   if (parser.isSet("screenshot")) {
     const QString file = parser.value("screenshot");

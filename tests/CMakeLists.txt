@@ -57,7 +57,10 @@ add_test(NAME tst_snapshot_buffer COMMAND tst_snapshot_buffer)
 add_executable(tst_sim_worker app/tst_sim_worker.cpp)
 target_link_libraries(tst_sim_worker PRIVATE pillar_gui Qt6::Test)
 add_test(NAME tst_sim_worker COMMAND tst_sim_worker)
-set_tests_properties(tst_snapshot_buffer tst_sim_worker PROPERTIES LABELS fast TIMEOUT 600
+add_executable(tst_work_precision_table app/tst_work_precision_table.cpp)
+target_link_libraries(tst_work_precision_table PRIVATE pillar_gui Qt6::Test)
+add_test(NAME tst_work_precision_table COMMAND tst_work_precision_table)
+set_tests_properties(tst_snapshot_buffer tst_sim_worker tst_work_precision_table PROPERTIES LABELS fast TIMEOUT 600
   ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 
 # The real window needs an X server: run under xvfb-run (QOpenGLWidget crashes offscreen).

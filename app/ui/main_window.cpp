@@ -318,6 +318,12 @@ void MainWindow::build_menus() {
 
 // For a lecture hall: full screen, large fonts, and the pillar and its stress-strain curve side
 // by side in two equal halves (the curve tab in front, the other tabs one click away).
+void MainWindow::show_panel(const QString& name) {
+  if (name == "parameters") panels_tabs_->setCurrentWidget(parameters_);
+  else if (name == "inspector") panels_tabs_->setCurrentWidget(inspector_);
+  else panels_tabs_->setCurrentWidget(plots_);
+}
+
 void MainWindow::set_presentation(bool on) {
   QFont f = QApplication::font();
   f.setPointSizeF(on ? 16 : 10);

@@ -31,6 +31,7 @@ class MainWindow : public QMainWindow {
   sim::SimWorker& worker() { return *worker_; }
   ViewportWidget& viewport() { return *viewport_; }
   void set_presentation(bool on);  // full screen, large fonts, view and curves side by side
+  void show_panel(const QString& name);  // "plots", "parameters" or "inspector"
   PlotPanel& plots() { return *plots_; }
   ParameterPanel& parameters() { return *parameters_; }
   void set_field(render::Field f);

@@ -1,5 +1,7 @@
 #include "parameter_panel.h"
 
+#include "work_precision_table.h"
+
 #include <QComboBox>
 #include <QFormLayout>
 #include <QLabel>
@@ -56,11 +58,18 @@ ParameterPanel::ParameterPanel(QWidget* parent) : QWidget(parent) {
   status_->setStyleSheet("color: #b00020");
   packing_note_->setWordWrap(true);
   quasistatic_->setWordWrap(true);
+  error_estimate_ = new QLabel;
+  error_estimate_->setWordWrap(true);
+  error_estimate_->setObjectName("error_estimate");
+  error_estimate_->setToolTip("From bench_work_precision on the N = 1000 pillar (resources/work_precision.csv): the largest "
+                              "relative error of the stress-strain curve, the flow stress, the boundary shape and the mean "
+                              "D2min against replicas of the study's settings");
   apply_ = new QPushButton("Apply and restart");
   connect(apply_, &QPushButton::clicked, this, [this] {
     if (auto p = edited()) emit apply_requested(*p);
   });
   layout->addWidget(quasistatic_);
+  layout->addWidget(error_estimate_);
   layout->addWidget(packing_note_);
   layout->addWidget(status_);
   layout->addWidget(apply_);
@@ -129,11 +138,13 @@ void ParameterPanel::revalidate() {
       fields_[info.key]->setStyleSheet("background: #ffd6d6");
   if (!p) {
     quasistatic_->clear();
+    error_estimate_->clear();
     packing_note_->clear();
   }
   if (p) {
     const double q = p->quasistatic_ratio();
     quasistatic_->setText(QString("quasistatic ratio 2 k_n v dt / (m g mu) = %1%2").arg(q, 0, 'g', 3).arg(q > 0.05 ? "  (above 0.05: not quasistatic)" : ""));
+    error_estimate_->setText(sim::WorkPrecisionTable::builtin().describe(p->dt_s, p->bar_speedup));
     const bool repack = p->n_grains != current_.n_grains || p->seed != current_.seed;
     packing_note_->setText(repack ? "N or the seed changed: Apply generates a new packing (progress in the status bar)." : "");
   }

@@ -34,7 +34,7 @@ class ParameterPanel : public QWidget {
   std::map<std::string, QLineEdit*> fields_;
   QComboBox* lever_ = nullptr;
   QLineEdit *youngs_, *poisson_, *length_;
-  QLabel *status_, *packing_note_, *quasistatic_;
+  QLabel *status_, *packing_note_, *quasistatic_, *error_estimate_;
   QPushButton* apply_;
 };
 

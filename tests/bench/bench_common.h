@@ -15,26 +15,36 @@
 
 namespace bench {
 
-// Generates the pillar of (n, seed) once and keeps it in `dir` for later runs.
-inline pillar::Packing cached_packing(int n, std::uint64_t seed, const std::string& dir) {
+// Generates the pillar of (n, seed) once and keeps it in `dir` for later runs. quick: stop the
+// search at p = 1e-4 eps/D^2 with looser minimisations (resolution 1e-3, tolerance 1e-7): a
+// pillar barely above jamming instead of at it, for timing sizes the full protocol cannot yet
+// make in reasonable time (N = 64000); files are named packing_quick_*.
+inline pillar::Packing cached_packing(int n, std::uint64_t seed, const std::string& dir, bool quick = false) {
   std::filesystem::create_directories(dir);
-  const std::string file = dir + "/packing_" + std::to_string(n) + "_" + std::to_string(seed) + ".h5";
+  const std::string file = dir + (quick ? "/packing_quick_" : "/packing_") + std::to_string(n) + "_" +
+                           std::to_string(seed) + ".h5";
   if (std::filesystem::exists(file)) return pillar::read_packing(file);
   pillar::PackingOptions opt;
   opt.n = n;
   opt.seed = seed;
+  if (quick) {
+    opt.pressure_target = 1e-4;
+    opt.expansion_resolution = 1e-3;
+    opt.energy_tolerance = 1e-7;
+  }
   std::fprintf(stderr, "generating the N = %d packing (cached in %s)...\n", n, file.c_str());
   pillar::Packing p = pillar::generate_packing(opt, pillar::Params{}.diameter_large_m);
   pillar::write_packing(file, p);
   return p;
 }
 
-// Peak resident memory of this process so far (MiB), from /proc.
-inline double peak_rss_mb() {
+// A memory figure of this process (MiB) from /proc/self/status: "VmHWM:" is the peak resident
+// memory so far, "VmRSS:" the resident memory now.
+inline double proc_status_mb(const std::string& field) {
   std::ifstream status("/proc/self/status");
   std::string key;
   while (status >> key) {
-    if (key == "VmHWM:") {
+    if (key == field) {
       double kb = 0;
       status >> kb;
       return kb / 1024.0;
@@ -42,6 +52,8 @@ inline double peak_rss_mb() {
   }
   return -1;
 }
+inline double peak_rss_mb() { return proc_status_mb("VmHWM:"); }
+inline double rss_mb() { return proc_status_mb("VmRSS:"); }
 
 // "1000,4000,16000" -> {1000, 4000, 16000}: the list options of the benchmarks.
 inline std::vector<int> int_list(const char* text) {

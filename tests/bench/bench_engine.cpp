@@ -4,7 +4,9 @@
 //   n,ns_per_grain_step,contacts_per_grain,peak_mb
 // peak_mb is the process's peak resident memory after that N (packing generation included).
 // Usage: bench_engine [--n 1000,4000,16000] [--steps 3000] [--packings DIR] [--skin D] [--threads 1,2]
-//                     [--lever radius] [--lammps-data DIR]
+//                     [--lever radius] [--lammps-data DIR] [--quick-packing-from N]
+// --quick-packing-from N: from N grains on, time a pillar stopped just above jamming (see
+// bench::cached_packing), for N = 64000 until the full packing protocol is fast enough.
 // --lever radius uses LAMMPS's lever arm (gran/hooke/history); --lammps-data writes the state the
 // timing starts from as DIR/pillar_<n>.data for LAMMPS (tests/bench/lammps/in.pillar), so that
 // tests/bench/lammps/compare.sh times both codes on the same pillar in one run.
@@ -27,6 +29,7 @@ int main(int argc, char** argv) {
   std::vector<int> thread_counts{1};
   bool radius_lever = false;
   std::string lammps_dir;
+  int quick_from = 1 << 30;
   for (int k = 1; k + 1 < argc; k += 2) {
     if (!std::strcmp(argv[k], "--n")) {
       sizes = bench::int_list(argv[k + 1]);
@@ -40,6 +43,8 @@ int main(int argc, char** argv) {
       skin_D = std::atof(argv[k + 1]);
     } else if (!std::strcmp(argv[k], "--lever")) {
       radius_lever = !std::strcmp(argv[k + 1], "radius");
+    } else if (!std::strcmp(argv[k], "--quick-packing-from")) {
+      quick_from = std::atoi(argv[k + 1]);
     } else if (!std::strcmp(argv[k], "--lammps-data")) {
       lammps_dir = argv[k + 1];
     }
@@ -50,7 +55,9 @@ int main(int argc, char** argv) {
   std::printf(with_threads_column ? "n,ns_per_grain_step,contacts_per_grain,peak_mb,threads,max_dx_vs_first_D\n"
                                   : "n,ns_per_grain_step,contacts_per_grain,peak_mb\n");
   for (int n : sizes) {
-    const pillar::Packing packing = bench::cached_packing(n, 1, dir);
+    const bool quick = n >= quick_from;
+    if (quick) std::fprintf(stderr, "N = %d: a quick packing (p = 1e-4 eps/D^2, just above jamming)\n", n);
+    const pillar::Packing packing = bench::cached_packing(n, 1, dir, quick);
     pillar::Params p;
     p.n_grains = n;
     p.bar_speedup = 1000;
@@ -69,6 +76,7 @@ int main(int argc, char** argv) {
     if (!lammps_dir.empty()) bench::write_lammps_data(lammps_dir + "/pillar_" + std::to_string(n) + ".data", s);
     std::vector<double> x_reference;  // final positions of the first thread count
     for (int threads : thread_counts) {
+      const double rss_before = bench::rss_mb();
       pillar::World flow(s);
       flow.set_threads(threads);
       flow.set_sleeping(false);  // the plain step: every grain every step
@@ -76,6 +84,9 @@ int main(int argc, char** argv) {
       const auto t0 = std::chrono::steady_clock::now();
       flow.advance(timed_steps);
       const double seconds = bench::seconds_since(t0);
+      // The engine's own memory: what this World added to the process (its arrays, pair list).
+      std::fprintf(stderr, "N = %d: the engine holds %.0f bytes per grain\n", n,
+                   (bench::rss_mb() - rss_before) * 1048576.0 / n);
       const pillar::StepProfile& pr = flow.profile();
       const double per = 1e9 / (double(timed_steps + 200) * n);
       std::fprintf(stderr, "N = %d, %d thread(s), stages (ns/grain-step): contacts %.2f, kick+drift %.2f, substrate+kick %.2f, neighbours %.2f (%ld rebuilds), %.2f listed pairs per grain\n",

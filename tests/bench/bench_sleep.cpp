@@ -7,7 +7,9 @@
 // max_dx_D is the largest difference of any grain's position between the two runs, in D, after
 // the last step (sleeping is exact: it should be 0); on stderr the same every tenth of the run.
 // Usage: bench_sleep [--n 1000,4000] [--steps 100000] [--speedup 1] [--pre-strain 0.02] [--threads 1]
-//                    [--packings DIR]
+//                    [--packings DIR] [--state run.h5]
+// --state starts both runs from the last frame of a trajectory (its own N and parameters), e.g.
+// a run at the study's dt and v_c: the state of the real protocol rather than a fast-compressed one.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -33,6 +35,7 @@ int main(int argc, char** argv) {
   int threads = 1;
   double speedup = 1;  // bar speed-up of the compared runs
   double pre_strain = 0.02;  // reached first with a bar speed-up of 1000
+  std::string state_file;    // --state run.h5: start from its last frame instead
   std::string dir = "bench-packings";
   for (int k = 1; k + 1 < argc; k += 2) {
     if (!std::strcmp(argv[k], "--n")) sizes = bench::int_list(argv[k + 1]);
@@ -41,18 +44,30 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[k], "--packings")) dir = argv[k + 1];
     else if (!std::strcmp(argv[k], "--speedup")) speedup = std::atof(argv[k + 1]);
     else if (!std::strcmp(argv[k], "--pre-strain")) pre_strain = std::atof(argv[k + 1]);
+    else if (!std::strcmp(argv[k], "--state")) state_file = argv[k + 1];
   }
   std::printf("n,steps,threads,wall_plain_s,wall_sleep_s,speedup,mean_asleep_fraction,max_dx_D,max_dv_over_vc\n");
+  if (!state_file.empty()) {
+    pillar::TrajectoryReader in(state_file);
+    sizes = {int(in.params().n_grains)};
+  }
   for (int n : sizes) {
-    const pillar::Packing packing = bench::cached_packing(n, 1, dir);
-    pillar::Params p;
-    p.n_grains = n;
-    p.bar_speedup = 1000;
-    pillar::World pre(p, packing);
-    pre.advance(pillar::RunPlan::steps_for_strain(p, pre.height0_m(), pre_strain));
-    pillar::WorldState s = pre.state();
-    s.params.bar_speedup = speedup;
-    s.bar_top_y0_m = pre.bar_top_y_m() + s.params.bar_velocity_m_per_s() * s.params.dt_s * double(s.step);
+    pillar::WorldState s;
+    if (!state_file.empty()) {  // a real run's state, with its own parameters
+      pillar::TrajectoryReader in(state_file);
+      s = in.state(in.frame_count() - 1);
+    } else {
+      const pillar::Packing packing = bench::cached_packing(n, 1, dir);
+      pillar::Params pre_params;
+      pre_params.n_grains = n;
+      pre_params.bar_speedup = 1000;
+      pillar::World pre(pre_params, packing);
+      pre.advance(pillar::RunPlan::steps_for_strain(pre_params, pre.height0_m(), pre_strain));
+      s = pre.state();
+      s.params.bar_speedup = speedup;
+      s.bar_top_y0_m = pre.bar_top_y_m() + s.params.bar_velocity_m_per_s() * s.params.dt_s * double(s.step);
+    }
+    const pillar::Params p = s.params;
     pillar::World plain(s), sleepy(s);
     plain.set_sleeping(false);
     plain.set_threads(threads);

@@ -75,6 +75,7 @@ inline ProtocolResult run_protocol(const pillar::Params& p, const pillar::Packin
     stops.erase(std::unique(stops.begin(), stops.end()), stops.end());
     for (std::int64_t stop : stops) {
       w.advance(stop - w.step_count());
+      w.check_health();  // also for runs shorter than the watchdog's interval
       for (size_t k = 0; k < window_start.size(); ++k) {
         if (stop == window_start[k]) {
           x0 = w.x();

@@ -1,0 +1,71 @@
+// The work-precision table behind the GUI's defaults and its error estimate.
+#include <QtTest>
+
+#include "work_precision_table.h"
+
+namespace {
+const char* kHeader =
+    "dt_s,speedup,wall_s,wall_over_reference,stable,curve_err,curve_x_noise,flow_err,flow_x_noise,"
+    "shape_err,shape_x_noise,d2min_err,d2min_x_noise,largest_err,largest_x_noise,kind\n";
+QString sample() {
+  return QString(kHeader) +
+         "1e-05,1,100,1,1,0.01,1,0.01,1,0.01,1,0.01,1,0.01,1,replica\n"
+         "2e-05,1,50,0.5,1,0.01,0.9,0.01,0.8,0.01,0.7,0.01,0.6,0.012,0.9,sweep\n"
+         "1e-05,10,10,0.1,1,0.01,0.9,0.01,0.8,0.01,0.7,0.01,0.6,0.011,0.95,sweep\n"
+         "4e-05,10,2,0.02,1,0.05,3,0.05,3,0.05,3,0.05,3,0.05,3,sweep\n"
+         "0.00027,1000,0.01,0.0001,0,nan,nan,nan,nan,nan,nan,nan,nan,nan,nan,sweep\n";
+}
+}  // namespace
+
+class TstWorkPrecisionTable : public QObject {
+  Q_OBJECT
+ private slots:
+  void fastestWithinTheNoiseFloor() {
+    const auto t = sim::WorkPrecisionTable::parse(sample());
+    QCOMPARE(int(t.rows().size()), 5);
+    const auto best = t.fastest_within_noise();
+    QVERIFY(best.has_value());
+    QCOMPARE(best->dt_s, 1e-5);  // not the faster 4e-5 (3x the floor) nor the unstable one
+    QCOMPARE(best->speedup, 10.0);
+  }
+
+  void estimateNamesTheNearestMeasuredSetting() {
+    const auto t = sim::WorkPrecisionTable::parse(sample());
+    const auto exact = t.estimate(4e-5, 10);
+    QVERIFY(exact && exact->exact && exact->row.largest_err == 0.05);
+    const auto near = t.estimate(3.5e-5, 12);
+    QVERIFY(near && !near->exact && near->row.dt_s == 4e-5);
+    QVERIFY(t.describe(4e-5, 10).contains("5 %"));
+    QVERIFY(t.describe(0.00027, 1000).contains("unstable"));
+    QVERIFY(t.describe(1e-5, 1).contains("reference"));
+  }
+
+  void foreignTextGivesAnEmptyTable() {
+    QVERIFY(sim::WorkPrecisionTable::parse("a,b,c\n1,2,3\n").empty());
+    QVERIFY(sim::WorkPrecisionTable::parse(QString(kHeader) + "1e-05,1,bad\n").empty());
+  }
+
+  // With nothing within the noise floor the default falls back to the fastest within 2 %.
+  void defaultFallsBackToTwoPercent() {
+    const QString strict = QString(kHeader) +
+                           "1e-05,1,100,1,1,0.001,1,0.001,1,0.001,1,0.001,1,0.001,1,replica\n"
+                           "2e-05,1,50,0.5,1,0.01,9,0.01,9,0.01,9,0.01,9,0.015,9,sweep\n"
+                           "1e-05,10,10,0.1,1,0.03,30,0.03,30,0.03,30,0.03,30,0.03,30,sweep\n";
+    const auto t = sim::WorkPrecisionTable::parse(strict);
+    QVERIFY(!t.fastest_within_noise());
+    QString why;
+    const auto d = t.default_setting(&why);
+    QVERIFY(d && d->dt_s == 2e-5 && d->speedup == 1.0);
+    QVERIFY(why.contains("2 %"));
+  }
+
+  // The table built into the app is bench_work_precision's output and names a default.
+  void theBuiltInTableHasADefault() {
+    const auto& t = sim::WorkPrecisionTable::builtin();
+    QVERIFY(!t.empty());
+    QVERIFY(t.default_setting().has_value());
+  }
+};
+
+QTEST_APPLESS_MAIN(TstWorkPrecisionTable)
+#include "tst_work_precision_table.moc"

@@ -1,7 +1,7 @@
 // The O'Hern protocol (model.md §2) with the coarse-to-fine expansion search (our choice,
-// allowed by §2.5): expansions guided by the pressure's linear vanishing at jamming, then
-// bisection of the box size until a jammed state (p > target) and an unjammed one (p <= target)
-// are at most `expansion_resolution` apart. The unjammed one is the packing: the first state with
+// allowed by §2.5): expansions guided by the pressure's linear vanishing at jamming, each aiming
+// a quarter of the way to it, then bisection of the box size until a jammed state (p > target)
+// and an unjammed one (p <= target) are at most `expansion_resolution` apart. The unjammed one is the packing: the first state with
 // p below the target, as the 1e-5 stepping would find it.
 #include <algorithm>
 #include <cmath>
@@ -17,6 +17,9 @@
 namespace pillar {
 
 namespace {
+
+// Each linear-extrapolation step aims at this fraction of the current distance to phi_J.
+constexpr double kAimFraction = 0.25;
 
 struct Trial {
   PackingSystem system;
@@ -123,7 +126,13 @@ Packing generate_packing(const PackingOptions& opt, double d_large_m, const Prog
     // Linear extrapolation p ~ (phi - phi_J) from the last two jammed samples.
     if (!unjammed && p_prev > 0 && p_prev > p_jammed && phi_prev > phi) {
       const double phi_j = phi - p_jammed * (phi_prev - phi) / (p_prev - p_jammed);
-      if (phi_j > 0 && phi_j < phi) step = std::clamp(std::sqrt(phi / phi_j) - 1, 1e-5, 0.02);
+      // Aim at a quarter of the way to phi_J's pressure, not at phi_J itself: a jammed state
+      // expanded to just above jamming relaxes by slow avalanches (at N = 4000 one such
+      // minimisation took 328000 FIRE iterations, 90 % of the run), while quarter steps keep
+      // each minimisation a small perturbation until the last state above jamming. The same end
+      // condition; N = 4000 went 30.6 -> 7.6 s and N = 16000 took 144 s (bench_packing).
+      const double phi_aim = phi_j + kAimFraction * (phi - phi_j);
+      if (phi_j > 0 && phi_j < phi) step = std::clamp(std::sqrt(phi / phi_aim) - 1, 1e-5, 0.02);
     }
     if (unjammed) {
       if (unjammed_scale - 1 <= opt.expansion_resolution * (1 + 1e-9)) break;

@@ -23,6 +23,12 @@ namespace {
 constexpr double kWorthwhileAsleepFraction = 0.3;
 constexpr int kPauseSteps = 200;
 
+// After a step: the sticking rule held the grain (v = 0, omega = 0, F = 0, T = 0).
+bool stuck_after_step(const GrainState& g, int i) {
+  return g.vx[i] == 0.0 && g.vy[i] == 0.0 && g.omega[i] == 0.0 && g.fx[i] == 0.0 && g.fy[i] == 0.0 &&
+         g.torque[i] == 0.0;
+}
+
 bool in_contact(const GrainState& g, const Pair& c) {
   const double dx = g.x[c.i] - g.x[c.j], dy = g.y[c.i] - g.y[c.j];
   const double rsum = g.radius[c.i] + g.radius[c.j];
@@ -45,8 +51,7 @@ void World::Impl::choose_sleepers() {
     stuck.resize(size_t(n));
     moving.clear();
     for (int i = 0; i < n; ++i) {
-      const bool s = g.vx[i] == 0.0 && g.vy[i] == 0.0 && g.omega[i] == 0.0 && g.fx[i] == 0.0 &&
-                     g.fy[i] == 0.0 && g.torque[i] == 0.0;
+      const bool s = stuck_after_step(g, i);
       stuck[size_t(i)] = s;
       if (!s) moving.push_back(i);
     }
@@ -94,8 +99,7 @@ void World::Impl::choose_sleepers() {
 void World::Impl::note_stuck_after_step() {
   moving.clear();
   for (int a : awake) {
-    const bool s = g.vx[a] == 0.0 && g.vy[a] == 0.0 && g.omega[a] == 0.0 && g.fx[a] == 0.0 &&
-                   g.fy[a] == 0.0 && g.torque[a] == 0.0;
+    const bool s = stuck_after_step(g, a);
     stuck[size_t(a)] = s;
     if (!s) moving.push_back(a);
   }

@@ -59,7 +59,7 @@ struct World::Impl {
   // step works on lists: `moving` (may drift) and `awake` (gets forces).
   bool sleeping = true;
   bool forces_trusted = false;
-  bool any_asleep = false;    // this step runs on the awake grains only
+  bool any_asleep = false;    // this step skips sleepers (and pairs of two sleepers)
   bool moving_valid = false;  // `moving` and `stuck` describe the last step's result
   int asleep_count = 0;         // grains skipped in this step
   int sleep_pause_steps = 0;    // steps on every grain before sleepers are looked for again

@@ -143,10 +143,11 @@ int main(int argc, char** argv) {
     for (int q = 0; q < replicas; ++q)
       if (q != r) others.push_back(&reps[q]);
     const Errors e = errors(reps[r], mean_of(others));
-    floor.curve = std::isnan(floor.curve) ? e.curve : std::max(floor.curve, e.curve);
-    floor.flow = std::isnan(floor.flow) ? e.flow : std::max(floor.flow, e.flow);
-    floor.shape = std::isnan(floor.shape) ? e.shape : std::max(floor.shape, e.shape);
-    floor.d2min = std::isnan(floor.d2min) ? e.d2min : std::max(floor.d2min, e.d2min);
+    auto keep_largest = [](double& f, double v) { f = std::isnan(f) ? v : std::max(f, v); };
+    keep_largest(floor.curve, e.curve);
+    keep_largest(floor.flow, e.flow);
+    keep_largest(floor.shape, e.shape);
+    keep_largest(floor.d2min, e.d2min);
     rows.push_back({study.dt_s, 1.0, reps[r].wall_s, true, e, true});
     reference_wall += reps[r].wall_s / replicas;
   }

@@ -29,6 +29,9 @@ struct CellGrid {
   std::vector<int> cell_start;  // (nx*ny + 1)
   std::vector<int> order;       // (N) grain indices grouped by cell
   std::vector<int> cell_of;     // (N)
+  std::size_t memory_bytes() const {
+    return (cell_start.capacity() + order.capacity() + cell_of.capacity()) * sizeof(int);
+  }
 
   int clamp_x(double x) const { return std::clamp(int(std::floor((x - x0) / cell_x)), 0, nx - 1); }
   int clamp_y(double y) const { return std::clamp(int(std::floor((y - y0) / cell_y)), 0, ny - 1); }

@@ -1,8 +1,9 @@
 // The O'Hern protocol (model.md §2) with the coarse-to-fine expansion search (our choice,
 // allowed by §2.5): expansions guided by the pressure's linear vanishing at jamming, each aiming
 // a quarter of the way to it, then bisection of the box size until a jammed state (p > target)
-// and an unjammed one (p <= target) are at most `expansion_resolution` apart. The unjammed one is the packing: the first state with
-// p below the target, as the 1e-5 stepping would find it.
+// and an unjammed one (p <= target) are at most `expansion_resolution` apart. The unjammed one,
+// minimised to the study's tolerance, is the packing: the first state with p below the target,
+// as the 1e-5 stepping would find it.
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -26,21 +27,21 @@ struct Trial {
   double pressure;
 };
 
-// Minimises and returns the pressure at the minimum. (our choice, within the coarse-to-fine
-// search of model.md §2.5) States far above jamming are only waypoints of the search: they are
-// minimised to a looser tolerance first, and only a state whose pressure then lies below
-// `precise_below` is minimised on to the study's tolerance. The states that decide the end
-// condition (p just above and below the target, 1e-5 apart) are always in that second group.
-double relax(PackingSystem& s, const PackingOptions& opt, int& count, long* iterations = nullptr) {
-  constexpr double kWaypointTolerance = 1e-7;   // relative energy change per iteration
-  constexpr double kPreciseBelow = 1e-3;       // eps/D^2, seven decades above the target
+// (our choice, within the coarse-to-fine search of model.md §2.5) The search decides jammed or
+// not on states minimised to kSearchTolerance, and only the packing itself (the unjammed end of
+// the final bracket) is minimised on to the study's 1e-12. Why: near jamming that last decade
+// of tolerance is nearly all of the cost (at N = 64000, 825000 FIRE iterations for one state at
+// p = 7.7e-4) and moves p by a few per cent (N = 4000: 2.838e-4 -> 2.732e-4), while the decisions
+// compare p with a target six decades lower. The one decision that matters for the end
+// condition, that the state 1e-5 below the packing is jammed, can be certified at 1e-12 with
+// PackingOptions::certify_jammed_neighbour (tst_packing does, bench_packing --certify).
+constexpr double kSearchTolerance = 1e-7;  // relative energy change per iteration
+
+// Minimises to `tolerance` (continuing from where the state is) and returns the pressure.
+double relax(PackingSystem& s, double tolerance, int& count, long* iterations = nullptr) {
   std::vector<double> fx, fy;
-  long it = s.minimise(std::max(kWaypointTolerance, opt.energy_tolerance));
+  const long it = s.minimise(tolerance);
   s.compute(fx, fy);
-  if (s.pressure() < kPreciseBelow && opt.energy_tolerance < kWaypointTolerance) {
-    it += s.minimise(opt.energy_tolerance);
-    s.compute(fx, fy);
-  }
   if (iterations) *iterations = it;
   ++count;
   return s.pressure();
@@ -111,8 +112,9 @@ Packing generate_packing(const PackingOptions& opt, double d_large_m, const Prog
   }
   int minimisations = 0;
   report(0.0, "minimising the random start");
+  const double search_tolerance = std::max(kSearchTolerance, opt.energy_tolerance);
   PackingSystem jammed(x, y, radius, lambda, 2 * lambda, opt.threads);
-  double p_jammed = relax(jammed, opt, minimisations);
+  double p_jammed = relax(jammed, search_tolerance, minimisations);
   if (p_jammed <= opt.pressure_target)
     throw ParamError("the random start did not jam: raise the initial area fraction");
 
@@ -120,6 +122,13 @@ Packing generate_packing(const PackingOptions& opt, double d_large_m, const Prog
   double phi_prev = -1, p_prev = -1;  // previous jammed sample, for the linear estimate
   double unjammed_scale = 0;          // box scale factor (relative to `jammed`) known to unjam
   std::optional<PackingSystem> unjammed;
+  // With certify_jammed_neighbour: the jammed state before `jammed`, to fall back on if the
+  // certification finds `jammed` unjammed.
+  std::optional<PackingSystem> previous_jammed;
+  double jammed_over_previous = 1;  // box scale of `jammed` relative to previous_jammed
+  double p_previous_jammed = 0;
+  bool certified = false;
+  double p_neighbour = 0;
   double step = 0.01;                 // relative box expansion of the next trial
   while (true) {
     const double phi = jammed.area_fraction();
@@ -134,15 +143,47 @@ Packing generate_packing(const PackingOptions& opt, double d_large_m, const Prog
       const double phi_aim = phi_j + kAimFraction * (phi - phi_j);
       if (phi_j > 0 && phi_j < phi) step = std::clamp(std::sqrt(phi / phi_aim) - 1, 1e-5, 0.02);
     }
-    if (unjammed) {
-      if (unjammed_scale - 1 <= opt.expansion_resolution * (1 + 1e-9)) break;
-      step = std::sqrt(unjammed_scale) - 1;  // bisect in log of the box size
+    if (unjammed && unjammed_scale - 1 <= opt.expansion_resolution * (1 + 1e-9)) {
+      // The bracket is closed at the search tolerance: the packing gets the study's tolerance.
+      const double p_end = relax(*unjammed, opt.energy_tolerance, minimisations);
+      if (p_end > opt.pressure_target) {  // jammed after all: the search goes on above it
+        phi_prev = jammed.area_fraction();
+        p_prev = p_jammed;
+        if (opt.certify_jammed_neighbour) {
+          previous_jammed = std::move(jammed);
+          p_previous_jammed = p_jammed;
+          jammed_over_previous = unjammed_scale;
+        }
+        jammed = std::move(*unjammed);
+        p_jammed = p_end;
+        unjammed.reset();
+        continue;
+      }
+      p_neighbour = p_jammed;
+      if (!opt.certify_jammed_neighbour) break;
+      PackingSystem check = jammed;
+      report(0.96, "certifying the jammed neighbour at the study's tolerance");
+      p_neighbour = relax(check, opt.energy_tolerance, minimisations);
+      if (p_neighbour > opt.pressure_target) {
+        certified = true;
+        break;
+      }
+      if (!previous_jammed)
+        throw ParamError("packing search: the first jammed state unjams at the study's tolerance");
+      // `jammed` was not jammed: it is the new unjammed end, and the search goes on below it.
+      unjammed = std::move(check);
+      unjammed_scale = jammed_over_previous;
+      jammed = std::move(*previous_jammed);
+      previous_jammed.reset();
+      phi_prev = p_prev = -1;
+      p_jammed = p_previous_jammed;
     }
+    if (unjammed) step = std::sqrt(unjammed_scale) - 1;  // bisect in log of the box size
     step = std::max(step, opt.expansion_resolution);
     PackingSystem trial = jammed;
     trial.scale_box(1 + step);
     long iterations = 0;
-    const double p = relax(trial, opt, minimisations, &iterations);
+    const double p = relax(trial, search_tolerance, minimisations, &iterations);
     {
       std::ostringstream s;
       s << "phi = " << trial.area_fraction() << ", p = " << p << " eps/D^2 (" << iterations
@@ -154,6 +195,11 @@ Packing generate_packing(const PackingOptions& opt, double d_large_m, const Prog
     if (p > opt.pressure_target) {
       phi_prev = jammed.area_fraction();
       p_prev = p_jammed;
+      if (opt.certify_jammed_neighbour) {
+        previous_jammed = std::move(jammed);
+        p_previous_jammed = p_jammed;
+        jammed_over_previous = 1 + step;
+      }
       jammed = std::move(trial);
       p_jammed = p;
       if (unjammed) unjammed_scale /= (1 + step);
@@ -170,6 +216,8 @@ Packing generate_packing(const PackingOptions& opt, double d_large_m, const Prog
   out.pressure_eps_per_D2 = unjammed->pressure();
   out.box_expansion_resolution = unjammed_scale - 1;
   out.minimisations = minimisations;
+  out.jammed_neighbour_pressure_eps_per_D2 = p_neighbour;
+  out.jammed_neighbour_certified = certified;
   report(1.0, "packing done");
   return out;
 }

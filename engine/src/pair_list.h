@@ -28,6 +28,10 @@ class PairList {
   // Restores history from records (after rebuild()): pairs not in the list are dropped; that
   // only happens for pairs out of contact, whose history is zero anyway.
   void restore(const std::vector<ContactRecord>& records);
+  std::size_t memory_bytes() const {
+    return (pairs_.capacity() + scratch_.capacity()) * sizeof(Pair) +
+           (row_start_.capacity() + candidates_.capacity()) * sizeof(int) + grid_.memory_bytes();
+  }
 
  private:
   std::vector<Pair> pairs_;

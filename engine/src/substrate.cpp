@@ -17,14 +17,15 @@ void World::Impl::substrate_and_kick() {
   double* __restrict fx = g.fx.data();
   double* __restrict fy = g.fy.data();
   double* __restrict tq = g.torque.data();
-  const double* __restrict mass = g.mass.data();
+  const double* __restrict f_static_of = g.friction_force.data();
+  const double* __restrict t_max_of = g.friction_torque.data();
+  const double* __restrict xi_w_of = g.stick_omega.data();
   const double* __restrict inv_m = g.inv_mass.data();
   const double* __restrict inv_i = g.inv_inertia.data();
-  const double* __restrict rad = g.radius.data();
   auto finish = [&](int i) {
     if (friction) {
       // Translation. The velocity tested is the half-step one of velocity Verlet.
-      const double f_static = mass[i] * g_mu;
+      const double f_static = f_static_of[i];
       const double v2 = vx[i] * vx[i] + vy[i] * vy[i];
       const double f2 = fx[i] * fx[i] + fy[i] * fy[i];
       if (v2 < xi_v * xi_v && f2 <= f_static * f_static) {
@@ -40,8 +41,7 @@ void World::Impl::substrate_and_kick() {
         fy[i] -= k * fy[i];
       }
       // Rotation: T_max = (2/3) m g mu R, xi_omega = 4 g mu dt / (3 R).
-      const double t_max = (2.0 / 3.0) * f_static * rad[i];
-      const double xi_w = 4.0 * g_mu * dt / (3.0 * rad[i]);
+      const double t_max = t_max_of[i], xi_w = xi_w_of[i];
       const double w_abs = std::abs(om[i]), t_abs = std::abs(tq[i]);
       if (w_abs < xi_w && t_abs <= t_max) {
         om[i] = 0.0;

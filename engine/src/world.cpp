@@ -12,7 +12,8 @@ namespace pillar {
 
 void GrainState::resize(int n) {
   for (auto* v : {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &ext_fx, &ext_fy, &ext_torque,
-                  &radius, &mass, &inv_mass, &inv_inertia, &ut_top, &ut_bottom})
+                  &radius, &mass, &inv_mass, &inv_inertia, &friction_force, &friction_torque,
+                  &stick_omega, &ut_top, &ut_bottom})
     v->assign(n, 0.0);
   species.assign(n, Species::Large);
   id.assign(n, 0);
@@ -72,6 +73,11 @@ void World::Impl::init_from(const WorldState& s) {
     g.mass[i] = g.species[i] == Species::Large ? params.mass_large_kg : params.mass_small_kg;
     g.inv_mass[i] = 1.0 / g.mass[i];
     g.inv_inertia[i] = 1.0 / (0.5 * g.mass[i] * g.radius[i] * g.radius[i]);
+    // The same expressions as the substrate stage had per step, so the same bits.
+    const double g_mu = params.gravity_m_per_s2 * params.mu_substrate;
+    g.friction_force[i] = g.mass[i] * g_mu;
+    g.friction_torque[i] = (2.0 / 3.0) * g.friction_force[i] * g.radius[i];
+    g.stick_omega[i] = 4.0 * g_mu * params.dt_s / (3.0 * g.radius[i]);
   }
   width0 = s.width0_m;
   height0 = s.height0_m;
@@ -226,6 +232,31 @@ std::int64_t World::asleep_grain_steps() const { return impl_->asleep_grain_step
 void World::wake_all() { impl_->forces_trusted = false; }
 
 int World::pair_list_size() const { return int(impl_->pairs.pairs().size()); }
+
+namespace {
+template <class V>
+std::size_t capacity_bytes(const V& v) {
+  return v.capacity() * sizeof(typename V::value_type);
+}
+}  // namespace
+
+// Every per-grain or per-pair array of World::Impl (keep in step with world_impl.h).
+std::size_t World::memory_bytes() const {
+  const Impl& w = *impl_;
+  const GrainState& g = w.g;
+  std::size_t bytes = sizeof(Impl) + w.pairs.memory_bytes();
+  for (const auto* v : {&g.x, &g.y, &g.vx, &g.vy, &g.omega, &g.fx, &g.fy, &g.torque, &g.ext_fx,
+                        &g.ext_fy, &g.ext_torque, &g.radius, &g.mass, &g.inv_mass, &g.inv_inertia,
+                        &g.friction_force, &g.friction_torque, &g.stick_omega,
+                        &g.ut_top, &g.ut_bottom, &w.x_ref, &w.y_ref, &w.blocked.spill,
+                        &w.blocked.slice_overlap})
+    bytes += capacity_bytes(*v);
+  for (const auto* v : {&g.id, &w.moving, &w.awake, &w.near_top, &w.near_bottom, &w.incidence.start,
+                        &w.incidence.entries, &w.blocked.pair_start})
+    bytes += capacity_bytes(*v);
+  bytes += capacity_bytes(g.species) + capacity_bytes(w.stuck) + capacity_bytes(w.asleep);
+  return bytes;
+}
 
 int World::contact_count() const {
   const GrainState& g = impl_->g;

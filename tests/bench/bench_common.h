@@ -38,8 +38,8 @@ inline pillar::Packing cached_packing(int n, std::uint64_t seed, const std::stri
   return p;
 }
 
-// A memory figure of this process (MiB) from /proc/self/status: "VmHWM:" is the peak resident
-// memory so far, "VmRSS:" the resident memory now.
+// A memory figure of this process (MiB) from /proc/self/status, e.g. "VmHWM:", the peak
+// resident memory so far.
 inline double proc_status_mb(const std::string& field) {
   std::ifstream status("/proc/self/status");
   std::string key;
@@ -53,7 +53,6 @@ inline double proc_status_mb(const std::string& field) {
   return -1;
 }
 inline double peak_rss_mb() { return proc_status_mb("VmHWM:"); }
-inline double rss_mb() { return proc_status_mb("VmRSS:"); }
 
 // "1000,4000,16000" -> {1000, 4000, 16000}: the list options of the benchmarks.
 inline std::vector<int> int_list(const char* text) {

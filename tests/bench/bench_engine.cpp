@@ -10,6 +10,11 @@
 // --lever radius uses LAMMPS's lever arm (gran/hooke/history); --lammps-data writes the state the
 // timing starts from as DIR/pillar_<n>.data for LAMMPS (tests/bench/lammps/in.pillar), so that
 // tests/bench/lammps/compare.sh times both codes on the same pillar in one run.
+// --repeat K: time every (N, threads) K times, in rounds that visit each N in turn so that all
+// sizes see the same load on this shared machine; a row gives the fastest round (the least
+// disturbed) and adds the columns median_ns and ratio_to_first_n (fastest over the first N's
+// fastest, the figure for "cost linear in N").
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -30,6 +35,7 @@ int main(int argc, char** argv) {
   bool radius_lever = false;
   std::string lammps_dir;
   int quick_from = 1 << 30;
+  int repeat = 1;
   for (int k = 1; k + 1 < argc; k += 2) {
     if (!std::strcmp(argv[k], "--n")) {
       sizes = bench::int_list(argv[k + 1]);
@@ -45,6 +51,8 @@ int main(int argc, char** argv) {
       radius_lever = !std::strcmp(argv[k + 1], "radius");
     } else if (!std::strcmp(argv[k], "--quick-packing-from")) {
       quick_from = std::atoi(argv[k + 1]);
+    } else if (!std::strcmp(argv[k], "--repeat")) {
+      repeat = std::max(1, std::atoi(argv[k + 1]));
     } else if (!std::strcmp(argv[k], "--lammps-data")) {
       lammps_dir = argv[k + 1];
     }
@@ -52,8 +60,12 @@ int main(int argc, char** argv) {
   // With --threads the rows also give the thread count and the largest difference in x (in D)
   // from the first count's run after the same steps: threads must not change the trajectory.
   const bool with_threads_column = thread_counts.size() > 1 || thread_counts[0] != 1;
-  std::printf(with_threads_column ? "n,ns_per_grain_step,contacts_per_grain,peak_mb,threads,max_dx_vs_first_D\n"
-                                  : "n,ns_per_grain_step,contacts_per_grain,peak_mb\n");
+  std::printf("n,ns_per_grain_step,contacts_per_grain,peak_mb%s%s\n",
+              with_threads_column ? ",threads,max_dx_vs_first_D" : "",
+              repeat > 1 ? ",median_ns,ratio_to_first_n" : "");
+  // Every pillar is compressed first, then timed (in rounds when --repeat).
+  std::vector<pillar::WorldState> flows;
+  std::vector<double> peak_after_setup;
   for (int n : sizes) {
     const bool quick = n >= quick_from;
     if (quick) std::fprintf(stderr, "N = %d: a quick packing (p = 1e-4 eps/D^2, just above jamming)\n", n);
@@ -74,35 +86,58 @@ int main(int argc, char** argv) {
     // Keep the bar where it is: the bar position is computed from the step count and speed.
     s.bar_top_y0_m = world.bar_top_y_m() + s.params.bar_velocity_m_per_s() * s.params.dt_s * double(s.step);
     if (!lammps_dir.empty()) bench::write_lammps_data(lammps_dir + "/pillar_" + std::to_string(n) + ".data", s);
-    std::vector<double> x_reference;  // final positions of the first thread count
-    for (int threads : thread_counts) {
-      const double rss_before = bench::rss_mb();
-      pillar::World flow(s);
-      flow.set_threads(threads);
-      flow.set_sleeping(false);  // the plain step: every grain every step
-      flow.advance(200);  // warm-up
-      const auto t0 = std::chrono::steady_clock::now();
-      flow.advance(timed_steps);
-      const double seconds = bench::seconds_since(t0);
-      // The engine's own memory: what this World added to the process (its arrays, pair list).
-      std::fprintf(stderr, "N = %d: the engine holds %.0f bytes per grain\n", n,
-                   (bench::rss_mb() - rss_before) * 1048576.0 / n);
-      const pillar::StepProfile& pr = flow.profile();
-      const double per = 1e9 / (double(timed_steps + 200) * n);
-      std::fprintf(stderr, "N = %d, %d thread(s), stages (ns/grain-step): contacts %.2f, kick+drift %.2f, substrate+kick %.2f, neighbours %.2f (%ld rebuilds), %.2f listed pairs per grain\n",
-                   n, flow.threads(), pr.contacts_s * per, pr.integrate_s * per, pr.substrate_s * per, pr.neighbour_s * per,
-                   pr.rebuilds, double(flow.pair_list_size()) / n);
-      std::printf("%d,%.2f,%.3f,%.1f", n, 1e9 * seconds / (double(timed_steps) * n),
-                  double(flow.contact_count()) / n, bench::peak_rss_mb());
-      if (with_threads_column) {
+    flows.push_back(std::move(s));
+    peak_after_setup.push_back(bench::peak_rss_mb());
+  }
+  struct Timing {
+    std::vector<double> ns;  // one per round
+    double contacts_per_grain = 0, max_dx_D = 0;
+    int threads = 1;
+  };
+  std::vector<std::vector<Timing>> timings(sizes.size(), std::vector<Timing>(thread_counts.size()));
+  for (int round = 0; round < repeat; ++round) {
+    for (size_t a = 0; a < sizes.size(); ++a) {
+      const int n = sizes[a];
+      std::vector<double> x_reference;  // final positions of the first thread count
+      for (size_t b = 0; b < thread_counts.size(); ++b) {
+        pillar::World flow(flows[a]);
+        flow.set_threads(thread_counts[b]);
+        flow.set_sleeping(false);  // the plain step: every grain every step
+        flow.advance(200);  // warm-up
+        const auto t0 = std::chrono::steady_clock::now();
+        flow.advance(timed_steps);
+        const double seconds = bench::seconds_since(t0);
+        Timing& t = timings[a][b];
+        t.ns.push_back(1e9 * seconds / (double(timed_steps) * n));
+        t.contacts_per_grain = double(flow.contact_count()) / n;
+        t.threads = flow.threads();
+        if (round > 0) continue;
+        // The engine's own memory: the capacities of its arrays (grains, pair list, scratch).
+        std::fprintf(stderr, "N = %d: the engine holds %.0f bytes per grain\n", n,
+                     double(flow.memory_bytes()) / n);
+        const pillar::StepProfile& pr = flow.profile();
+        const double per = 1e9 / (double(timed_steps + 200) * n);
+        std::fprintf(stderr, "N = %d, %d thread(s), stages (ns/grain-step): contacts %.2f, kick+drift %.2f, substrate+kick %.2f, neighbours %.2f (%ld rebuilds), %.2f listed pairs per grain\n",
+                     n, flow.threads(), pr.contacts_s * per, pr.integrate_s * per, pr.substrate_s * per, pr.neighbour_s * per,
+                     pr.rebuilds, double(flow.pair_list_size()) / n);
         // The accuracy cost of threads: none, if the positions equal the first count's bit for bit.
         if (x_reference.empty()) x_reference = flow.x();
-        double worst = 0;
-        for (int i = 0; i < n; ++i) worst = std::max(worst, std::abs(flow.x()[i] - x_reference[i]));
-        std::printf(",%d,%.3g", flow.threads(), worst / p.diameter_large_m);
+        for (int i = 0; i < n; ++i) t.max_dx_D = std::max(t.max_dx_D, std::abs(flow.x()[i] - x_reference[i]));
+        t.max_dx_D /= flows[a].params.diameter_large_m;
       }
+    }
+    if (repeat > 1) std::fprintf(stderr, "round %d of %d done\n", round + 1, repeat);
+  }
+  const double first_fastest = *std::min_element(timings[0][0].ns.begin(), timings[0][0].ns.end());
+  for (size_t a = 0; a < sizes.size(); ++a) {
+    for (size_t b = 0; b < thread_counts.size(); ++b) {
+      Timing& t = timings[a][b];
+      std::vector<double> sorted = t.ns;
+      std::sort(sorted.begin(), sorted.end());
+      std::printf("%d,%.2f,%.3f,%.1f", sizes[a], sorted.front(), t.contacts_per_grain, peak_after_setup[a]);
+      if (with_threads_column) std::printf(",%d,%.3g", t.threads, t.max_dx_D);
+      if (repeat > 1) std::printf(",%.2f,%.3f", sorted[sorted.size() / 2], sorted.front() / first_fastest);
       std::printf("\n");
-      std::fflush(stdout);
     }
   }
   return 0;

@@ -21,6 +21,28 @@ class TstPacking : public QObject {
     check_packing(pk, D);
   }
 
+  // The search decides on loosely minimised states (packing_generate.cpp); the end condition's
+  // other half, that the state 1e-5 below the packing's box is jammed, holds at the study's 1e-12,
+  // and certifying it leaves the packing as it was.
+  void jammedNeighbourCertified() {
+    pillar::PackingOptions opt;
+    opt.n = 1000;
+    opt.seed = 1;
+    const double D = pillar::Params{}.diameter_large_m;
+    const pillar::Packing plain = pillar::generate_packing(opt, D);
+    QVERIFY(!plain.jammed_neighbour_certified);
+    QVERIFY(plain.jammed_neighbour_pressure_eps_per_D2 > opt.pressure_target);
+    opt.certify_jammed_neighbour = true;
+    const pillar::Packing pk = pillar::generate_packing(opt, D);
+    qInfo("N = 1000: jammed neighbour p %.3g eps/D^2 at the study's tolerance (%.3g at the search's)",
+          pk.jammed_neighbour_pressure_eps_per_D2, plain.jammed_neighbour_pressure_eps_per_D2);
+    QVERIFY(pk.jammed_neighbour_certified);
+    QVERIFY(pk.jammed_neighbour_pressure_eps_per_D2 > opt.pressure_target);
+    QVERIFY(pk.x_m == plain.x_m);
+    QVERIFY(pk.y_m == plain.y_m);
+    QCOMPARE(pk.pressure_eps_per_D2, plain.pressure_eps_per_D2);
+  }
+
   void reproducibleFromNAndSeed() {
     pillar::PackingOptions opt;
     opt.n = 150;

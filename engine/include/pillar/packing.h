@@ -24,6 +24,10 @@ struct Packing {
   double pressure_eps_per_D2 = 0;
   double box_expansion_resolution = 0;  // relative box step at the end of the search
   int minimisations = 0;
+  // The last jammed state of the search, 1e-5 below the packing's box: its pressure at the
+  // search tolerance, and, with PackingOptions::certify_jammed_neighbour, at energy_tolerance.
+  double jammed_neighbour_pressure_eps_per_D2 = 0;
+  bool jammed_neighbour_certified = false;
 };
 
 struct PackingOptions {
@@ -35,6 +39,10 @@ struct PackingOptions {
   double expansion_resolution = 1e-5;   // model.md §2.5
   double energy_tolerance = 1e-12;      // relative change of energy per particle, §2.3
   int threads = 1;                      // 0: all cores; the packing does not depend on it
+  // Also minimise the last jammed state to energy_tolerance and confirm that it stays jammed
+  // (if it does not, the search goes on below it). Off by default: it changes nothing in the
+  // packing and is the slowest minimisation of all (22 of 51 min at N = 64000).
+  bool certify_jammed_neighbour = false;
 };
 
 // Progress callback: fraction in [0,1] (an estimate) and a short status line.

@@ -3,6 +3,7 @@
 // same trajectory bit for bit, for every thread count.
 #pragma once
 #include <cstdint>
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -62,6 +63,8 @@ class World {
   double height0_m() const;
   int contact_count() const;  // grain-grain pairs in contact
   int pair_list_size() const;  // grain-grain pairs in the Verlet list (contact or within the skin)
+  // Bytes the engine holds for this world (its arrays' capacities: grains, pair list, scratch).
+  std::size_t memory_bytes() const;
   const StepProfile& profile() const;
 
   // Read access to the grain arrays (N), SI.

@@ -47,9 +47,10 @@ int thread_count(const Args& args, int fallback) {
   return int(t);
 }
 
-pillar::Packing make_packing(const pillar::Params& p, bool quiet, int threads) {
+pillar::Packing make_packing(const pillar::Params& p, bool quiet, int threads, bool certify = false) {
   pillar::PackingOptions opt;
   opt.threads = threads;
+  opt.certify_jammed_neighbour = certify;
   opt.n = p.n_grains;
   opt.seed = p.seed;
   opt.small_over_large = p.diameter_small_m / p.diameter_large_m;
@@ -61,7 +62,9 @@ pillar::Packing make_packing(const pillar::Params& p, bool quiet, int threads) {
   msg << "packing: N = " << packing.n << ", seed " << packing.seed << ", area fraction "
       << packing.area_fraction << ", p = " << packing.pressure_eps_per_D2 << " eps/D^2 after "
       << packing.minimisations << " minimisations; W0 = " << packing.width0_m / p.diameter_large_m
-      << " D, H0 = " << packing.height0_m / p.diameter_large_m << " D";
+      << " D, H0 = " << packing.height0_m / p.diameter_large_m << " D; the state 1e-5 smaller is jammed at p = "
+      << packing.jammed_neighbour_pressure_eps_per_D2 << " eps/D^2"
+      << (packing.jammed_neighbour_certified ? " (certified at the study's tolerance)" : "");
   bar.finish(quiet ? "" : msg.str());
   return packing;
 }
@@ -166,10 +169,16 @@ restored, appending to the same file and rewriting its stress-strain table. The 
 same, bit for bit, as a run that was never interrupted.
 )";
 
-const char* kPackHelp = R"(usage: pillarlab-cli pack --n <N> --seed <s> --out <packing.h5> [--threads <t>] [--quiet]
+const char* kPackHelp = R"(usage: pillarlab-cli pack --n <N> --seed <s> --out <packing.h5> [--threads <t>] [--certify] [--quiet]
 
 Generates the jammed packing of N grains (O'Hern protocol, model.md section 2) and saves the
 pillar, to start several runs from one packing with 'run --packing'.
+
+The search decides jammed or not on states minimised to a relative energy change of 1e-7; the
+packing itself is minimised to the study's 1e-12. --certify also minimises the last jammed
+state (1e-5 smaller in box size) to 1e-12 and checks that it stays jammed. That never changes
+the packing when it passes, and costs the slowest minimisation of all (at N = 16000, 110 s on
+top of 23 s).
 )";
 
 }  // namespace
@@ -284,7 +293,7 @@ int resume_command(const std::vector<std::string>& words) {
 }
 
 int pack_command(const std::vector<std::string>& words) {
-  Args args(words, {"quiet", "help"});
+  Args args(words, {"quiet", "help", "certify"});
   if (args.flag("help")) {
     std::cout << kPackHelp;
     return 0;
@@ -294,7 +303,7 @@ int pack_command(const std::vector<std::string>& words) {
   args.apply_params(params);
   pillar::validate(params);
   const std::string out = args.get("out").value_or("packing.h5");
-  pillar::write_packing(out, make_packing(params, args.flag("quiet"), thread_count(args, 1)));
+  pillar::write_packing(out, make_packing(params, args.flag("quiet"), thread_count(args, 1), args.flag("certify")));
   return 0;
 }
 

@@ -113,6 +113,17 @@ class TstCli : public QObject {
     QVERIFY2(r.err.contains("not an HDF5 file"), qPrintable(r.err));
   }
 
+  // pack --certify: the same packing, and the summary says the jammed neighbour was certified.
+  void packCertifiesTheJammedNeighbour() {
+    CliResult r = run_cli({"pack", "--n", "200", "--seed", "1", "--certify", "--out", path("pack_c.h5")});
+    QVERIFY2(r.exit_code == 0, qPrintable(r.err));
+    QVERIFY2((r.out + r.err).contains("certified at the study's tolerance"), qPrintable(r.out + r.err));
+    const pillar::Packing plain = pillar::read_packing(path("pack.h5").toStdString());
+    const pillar::Packing certified = pillar::read_packing(path("pack_c.h5").toStdString());
+    QVERIFY(plain.x_m == certified.x_m);
+    QVERIFY(plain.y_m == certified.y_m);
+  }
+
   void helpForEveryCommand() {
     for (const char* c : {"run", "resume", "pack"}) {
       CliResult r = run_cli({c, "--help"});

@@ -11,7 +11,9 @@
 
 #include "pillar/packing.h"
 #include "pillar/params.h"
+#include "pillar/run_plan.h"
 #include "pillar/trajectory.h"
+#include "pillar/world.h"
 
 namespace bench {
 
@@ -72,6 +74,23 @@ inline std::vector<double> double_list(const char* text) {
 
 inline double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The state the engine benchmarks time: the pillar compressed past yield (strain 0.02) with a
+// bar speed-up of 1000, then set to the study's bar speed (S = 1) with the bar where it is.
+// p: the model parameters (N, skin, lever arm); its speed-up is overridden.
+inline pillar::WorldState plastic_flow_state(const pillar::Packing& packing, pillar::Params p) {
+  p.bar_speedup = 1000;
+  pillar::World world(p, packing);
+  const auto t0 = std::chrono::steady_clock::now();
+  world.advance(pillar::RunPlan::steps_for_strain(p, world.height0_m(), 0.02));
+  std::fprintf(stderr, "N = %d: compressed to strain %.4f in %.1f s\n", p.n_grains, world.strain(),
+               seconds_since(t0));
+  pillar::WorldState s = world.state();
+  s.params.bar_speedup = 1;
+  // The bar position is computed from the step count and speed: keep it where it is.
+  s.bar_top_y0_m = world.bar_top_y_m() + s.params.bar_velocity_m_per_s() * s.params.dt_s * double(s.step);
+  return s;
 }
 
 }  // namespace bench

@@ -23,8 +23,6 @@
 
 #include "bench_common.h"
 #include "lammps_data.h"
-#include "pillar/run_plan.h"
-#include "pillar/world.h"
 
 int main(int argc, char** argv) {
   std::vector<int> sizes{1000, 4000, 16000};
@@ -72,19 +70,9 @@ int main(int argc, char** argv) {
     const pillar::Packing packing = bench::cached_packing(n, 1, dir, quick);
     pillar::Params p;
     p.n_grains = n;
-    p.bar_speedup = 1000;
     p.skin_over_D = skin_D;
     if (radius_lever) p.lever_arm = pillar::LeverArm::Radius;
-    pillar::World world(p, packing);
-    const auto t_pre = std::chrono::steady_clock::now();
-    world.advance(pillar::RunPlan::steps_for_strain(p, world.height0_m(), 0.02));
-    std::fprintf(stderr, "N = %d: compressed to strain %.4f in %.1f s\n", n, world.strain(),
-                 bench::seconds_since(t_pre));
-    // Plastic flow at the study's bar speed: rebuild the world with S = 1 from this state.
-    pillar::WorldState s = world.state();
-    s.params.bar_speedup = 1;
-    // Keep the bar where it is: the bar position is computed from the step count and speed.
-    s.bar_top_y0_m = world.bar_top_y_m() + s.params.bar_velocity_m_per_s() * s.params.dt_s * double(s.step);
+    pillar::WorldState s = bench::plastic_flow_state(packing, p);
     if (!lammps_dir.empty()) bench::write_lammps_data(lammps_dir + "/pillar_" + std::to_string(n) + ".data", s);
     flows.push_back(std::move(s));
     peak_after_setup.push_back(bench::peak_rss_mb());

@@ -1,0 +1,122 @@
+// bench_layout: what each data-layout and neighbour-list choice of the step is worth, as a
+// ratio against the step as built, measured in one run. The state is bench_engine's (plastic
+// flow at the study's dt and v_c, one thread, no sleeping). Variants:
+//   built          grains in the packing's serpentine rows (spatial order), skin 0.1 D
+//   shuffled       the same state with the grains in random order: what spatial sorting buys
+//   skin=<s>       another Verlet skin (in D): rebuilds against list length
+//   blocked        the blocked force sum (the threaded path) on one thread, at any N
+// Every variant gives the same trajectory statistics; skin and blocked give the same bits
+// (tst_determinism). Rounds visit every variant in turn, and a row gives the fastest round.
+// Prints CSV: n,variant,ns_per_grain_step,ratio_to_built,listed_pairs_per_grain,rebuilds
+// Usage: bench_layout [--n 1000,16000] [--steps 3000] [--repeat 5] [--packings DIR]
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numeric>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "bench_common.h"
+
+namespace {
+
+// The state with its grains renumbered: new grain k is old grain order[k].
+pillar::WorldState renumbered(const pillar::WorldState& s, const std::vector<int>& order) {
+  pillar::WorldState out = s;
+  const int n = int(order.size());
+  std::vector<int> new_index(n);
+  for (int k = 0; k < n; ++k) new_index[order[k]] = k;
+  auto permute = [&](auto& dst, const auto& src) {
+    for (int k = 0; k < n; ++k) dst[k] = src[order[k]];
+  };
+  permute(out.x_m, s.x_m);
+  permute(out.y_m, s.y_m);
+  permute(out.vx_m_per_s, s.vx_m_per_s);
+  permute(out.vy_m_per_s, s.vy_m_per_s);
+  permute(out.omega_rad_per_s, s.omega_rad_per_s);
+  permute(out.fx_N, s.fx_N);
+  permute(out.fy_N, s.fy_N);
+  permute(out.torque_N_m, s.torque_N_m);
+  permute(out.radius_m, s.radius_m);
+  permute(out.species, s.species);
+  permute(out.id, s.id);
+  permute(out.ut_top_m, s.ut_top_m);
+  permute(out.ut_bottom_m, s.ut_bottom_m);
+  for (pillar::ContactRecord& c : out.contacts) {
+    c.i = new_index[c.i];
+    c.j = new_index[c.j];
+    if (c.i > c.j) {  // the pair seen from its other grain: u changes sign
+      std::swap(c.i, c.j);
+      c.ut_x = -c.ut_x;
+      c.ut_y = -c.ut_y;
+    }
+    c.ut_signed_m = NAN;  // derived again from u and the positions
+  }
+  return out;
+}
+
+struct Variant {
+  std::string name;
+  pillar::WorldState state;
+  bool blocked = false;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<int> sizes{1000, 16000};
+  long timed_steps = 3000;
+  int repeat = 5;
+  std::string dir = "bench-packings";
+  for (int k = 1; k + 1 < argc; k += 2) {
+    if (!std::strcmp(argv[k], "--n")) sizes = bench::int_list(argv[k + 1]);
+    else if (!std::strcmp(argv[k], "--steps")) timed_steps = std::atol(argv[k + 1]);
+    else if (!std::strcmp(argv[k], "--repeat")) repeat = std::max(1, std::atoi(argv[k + 1]));
+    else if (!std::strcmp(argv[k], "--packings")) dir = argv[k + 1];
+  }
+  std::printf("n,variant,ns_per_grain_step,ratio_to_built,listed_pairs_per_grain,rebuilds\n");
+  for (int n : sizes) {
+    pillar::Params p;
+    p.n_grains = n;
+    const pillar::WorldState built = bench::plastic_flow_state(bench::cached_packing(n, 1, dir), p);
+    std::vector<Variant> variants;
+    variants.push_back({"built", built});
+    std::vector<int> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), std::mt19937_64(1));
+    variants.push_back({"shuffled", renumbered(built, order)});
+    for (double skin : {0.05, 0.2, 0.4}) {
+      Variant v{"skin=" + std::to_string(skin).substr(0, 4), built};
+      v.state.params.skin_over_D = skin;
+      variants.push_back(v);
+    }
+    variants.push_back({"blocked", built, true});
+    std::vector<std::vector<double>> ns(variants.size());
+    std::vector<double> pairs_per_grain(variants.size());
+    std::vector<long> rebuilds(variants.size());
+    for (int round = 0; round < repeat; ++round) {
+      for (size_t v = 0; v < variants.size(); ++v) {
+        pillar::World flow(variants[v].state);
+        // The blocked sum from N = 0 on, in blocks of 1/4 of the grains (as at N = 16000).
+        if (variants[v].blocked) flow.set_threads(1, 0, std::max(16, n / 4));
+        else flow.set_threads(1);
+        flow.set_sleeping(false);
+        flow.advance(200);  // warm-up
+        const auto t0 = std::chrono::steady_clock::now();
+        flow.advance(timed_steps);
+        ns[v].push_back(1e9 * bench::seconds_since(t0) / (double(timed_steps) * n));
+        pairs_per_grain[v] = double(flow.pair_list_size()) / n;
+        rebuilds[v] = flow.profile().rebuilds;
+      }
+    }
+    const double built_fastest = *std::min_element(ns[0].begin(), ns[0].end());
+    for (size_t v = 0; v < variants.size(); ++v) {
+      const double fastest = *std::min_element(ns[v].begin(), ns[v].end());
+      std::printf("%d,%s,%.2f,%.3f,%.2f,%ld\n", n, variants[v].name.c_str(), fastest,
+                  fastest / built_fastest, pairs_per_grain[v], rebuilds[v]);
+    }
+    std::fflush(stdout);
+  }
+  return 0;
+}

@@ -3,15 +3,11 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 
+#include "lanes.h"
 #include "world_impl.h"
 
 namespace pillar {
-
-// Two doubles in one SSE register (GCC vector extension), and the lane masks of comparisons.
-using Lanes = double __attribute__((vector_size(16)));
-using LaneMask = std::int64_t __attribute__((vector_size(16)));
 
 // One Cundall-Strack step for a contact; returns F_t along the tangent t = z x n = (-ny, nx).
 // u: elastic shear displacement (in/out), us its signed length along t (in/out); (vtx, vty):
@@ -104,6 +100,7 @@ struct ContactLaw {
   // max_overlap: a running maximum per lane.
   template <bool kRadiusLever, bool kDamping>
   inline void apply_two(Pair& a, Pair& b, Lanes& max_overlap, PairForce& out_a, PairForce& out_b) const {
+    using lanes::copy_sign, lanes::magnitude, lanes::square_root;
     const int ia = a.i, ja = a.j, ib = b.i, jb = b.j;
     const Lanes dx = Lanes{x[ia], x[ib]} - Lanes{x[ja], x[jb]};
     const Lanes dy = Lanes{y[ia], y[ib]} - Lanes{y[ja], y[jb]};
@@ -151,14 +148,6 @@ struct ContactLaw {
     const Lanes fx = fn * nx - ft * ny, fy = fn * ny + ft * nx, ti = li * ft, tj = lj * ft;
     out_a = {fx[0], fy[0], ti[0], tj[0]};
     out_b = {fx[1], fy[1], ti[1], tj[1]};
-  }
-
- private:
-  static Lanes square_root(Lanes v) { return Lanes{std::sqrt(v[0]), std::sqrt(v[1])}; }  // sqrtpd
-  static constexpr std::int64_t kSign = std::int64_t(1) << 63;
-  static Lanes magnitude(Lanes v) { return Lanes(LaneMask(v) & ~kSign); }  // std::abs
-  static Lanes copy_sign(Lanes m, Lanes s) {  // std::copysign
-    return Lanes((LaneMask(m) & ~kSign) | (LaneMask(s) & kSign));
   }
 };
 

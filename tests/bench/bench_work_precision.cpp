@@ -16,12 +16,19 @@
 // <out>.png and .pdf (run time against the largest relative error), and names on stdout the
 // fastest settings within the noise floor (every statistic within its floor) and within 2 %.
 // Usage: bench_work_precision [--strain 0.2] [--replicas 3] [--dt 1e-5,2e-5,...] [--speedup 1,10,100,1000]
-//                             [--n 1000] [--packings DIR] [--out work_precision] [--threads 0]
+//                             [--n 1000] [--packings DIR] [--out work_precision] [--threads 0] [--jobs 1]
+// --jobs J: J runs at a time, each on its own thread (then --threads 1 is the sensible choice);
+// the longest runs start first. Wall times are then those of runs sharing the machine J ways.
 #include <QApplication>
 
+#include <atomic>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <iostream>
+#include <mutex>
+#include <numeric>
+#include <thread>
 
 #include "bench_common.h"
 #include "plot_figure.h"
@@ -88,6 +95,18 @@ Errors errors(const bench::ProtocolResult& run, const Reference& ref) {
   return e;
 }
 
+// Runs tasks[k]() for every k on `jobs` threads, in the order given, and waits for all.
+void run_all(const std::vector<std::function<void()>>& tasks, int jobs) {
+  std::atomic<size_t> next{0};
+  auto worker = [&] {
+    for (size_t k = next++; k < tasks.size(); k = next++) tasks[k]();
+  };
+  std::vector<std::thread> pool;
+  for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+}
+
 struct Row {
   double dt_s, speedup, wall_s;
   bool stable;
@@ -100,7 +119,7 @@ struct Row {
 int main(int argc, char** argv) {
   qputenv("QT_QPA_PLATFORM", "offscreen");
   QApplication app(argc, argv);  // the plot is drawn with QCustomPlot
-  int n = 1000, replicas = 3, threads = 0;
+  int n = 1000, replicas = 3, threads = 0, jobs = 1;
   double strain = 0.2;
   std::string dir = "bench-packings", out = "work_precision";
   pillar::Params study;
@@ -120,6 +139,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(key, "--packings")) dir = value;
     else if (!std::strcmp(key, "--out")) out = value;
     else if (!std::strcmp(key, "--threads")) threads = std::atoi(value);
+    else if (!std::strcmp(key, "--jobs")) jobs = std::max(1, std::atoi(value));
     else {
       std::cerr << "unknown option " << key << " (see the comment at the top of bench_work_precision.cpp)\n";
       return 2;
@@ -129,12 +149,45 @@ int main(int argc, char** argv) {
   study.n_grains = n;
   const int bins = 20;
   std::cerr << "reference: " << replicas << " replicas at dt = " << study.dt_s << " s, S = 1, to strain " << strain << "\n";
-  std::vector<bench::ProtocolResult> reps;
+  // Every run of the benchmark, replicas first, then the sweep, each writing its own slot.
+  std::mutex log;
+  std::vector<bench::ProtocolResult> reps(replicas);
+  std::vector<std::function<void()>> tasks;
   for (int r = 0; r < replicas; ++r) {
-    reps.push_back(bench::run_protocol(study, bench::perturbed(packing, r, study.diameter_large_m), strain, bins, threads));
-    std::cerr << "  replica " << r << ": " << reps.back().wall_s << " s, flow stress " << reps.back().flow_stress
-              << " m g mu / D\n";
+    tasks.push_back([&, r] {
+      reps[r] = bench::run_protocol(study, bench::perturbed(packing, r, study.diameter_large_m), strain, bins, threads);
+      std::lock_guard<std::mutex> lock(log);
+      std::cerr << "  replica " << r << ": " << reps[r].wall_s << " s, flow stress " << reps[r].flow_stress
+                << " m g mu / D\n";
+    });
   }
+  struct Setting {
+    double dt_s, speedup;
+    bench::ProtocolResult run;
+  };
+  std::vector<Setting> sweep;
+  for (double s : speedups)
+    for (double dt : dts)
+      if (!(s == 1 && dt == study.dt_s)) sweep.push_back({dt, s, {}});  // not the reference itself
+  // Longest first (steps ~ 1 / (dt S)), so that the last runs to start are short.
+  std::vector<size_t> order(sweep.size());
+  std::iota(order.begin(), order.end(), size_t(0));
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return sweep[a].dt_s * sweep[a].speedup < sweep[b].dt_s * sweep[b].speedup;
+  });
+  for (size_t k : order) {
+    tasks.push_back([&, k] {
+      Setting& st = sweep[k];
+      pillar::Params p = study;
+      p.dt_s = st.dt_s;
+      p.bar_speedup = st.speedup;
+      st.run = bench::run_protocol(p, packing, strain, bins, threads);
+      std::lock_guard<std::mutex> lock(log);
+      std::cerr << "  dt = " << st.dt_s << " s, S = " << st.speedup << ": " << st.run.wall_s << " s"
+                << (st.run.stable ? "" : "  (stopped: " + st.run.failure + ")") << "\n";
+    });
+  }
+  run_all(tasks, jobs);
   std::vector<Row> rows;
   Errors floor;  // the noise floor: the largest leave-one-out error of the replicas
   double reference_wall = 0;
@@ -154,19 +207,8 @@ int main(int argc, char** argv) {
   std::vector<const bench::ProtocolResult*> all;
   for (const auto& r : reps) all.push_back(&r);
   const Reference ref = mean_of(all);
-  for (double s : speedups) {
-    for (double dt : dts) {
-      if (s == 1 && dt == study.dt_s) continue;  // the reference itself
-      pillar::Params p = study;
-      p.dt_s = dt;
-      p.bar_speedup = s;
-      const bench::ProtocolResult run = bench::run_protocol(p, packing, strain, bins, threads);
-      rows.push_back({dt, s, run.wall_s, run.stable, errors(run, ref), false});
-      std::cerr << "  dt = " << dt << " s, S = " << s << ": " << run.wall_s << " s"
-                << (run.stable ? "" : "  (stopped: " + run.failure + ")") << ", largest error "
-                << rows.back().err.largest() << "\n";
-    }
-  }
+  for (const Setting& st : sweep)
+    rows.push_back({st.dt_s, st.speedup, st.run.wall_s, st.run.stable, errors(st.run, ref), false});
   const auto x_noise = [&](double v, double f) { return f > 0 ? v / f : NAN; };
   std::ofstream csv(out + ".csv");
   const char* header =

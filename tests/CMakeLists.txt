@@ -18,8 +18,6 @@ endfunction()
 
 pillar_add_test(tst_params fast)
 pillar_add_test(tst_contact_analytic fast)
-pillar_add_test(tst_contact_lanes fast)
-target_include_directories(tst_contact_lanes PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)  # white box
 pillar_add_test(tst_substrate_analytic fast)
 pillar_add_test(tst_energy_analytic fast)
 pillar_add_test(tst_packing fast)

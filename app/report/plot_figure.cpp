@@ -47,8 +47,10 @@ bool save_plot(const PlotSpec& spec, const QString& base, QString* error) {
   auto log_axis = [](QCPAxis* axis) {
     axis->setScaleType(QCPAxis::stLogarithmic);
     axis->setTicker(QSharedPointer<QCPAxisTickerLog>(new QCPAxisTickerLog));
-    axis->setNumberFormat("eb");
-    axis->setNumberPrecision(0);
+    // 'g' with three digits: 0.05, 0.25, 10, 1·10³. (One-digit mantissas ("eb", 0) printed two
+    // ticks of a short range, 0.25 and 0.3, both as 3·10⁻¹.)
+    axis->setNumberFormat("gb");
+    axis->setNumberPrecision(3);
   };
   if (spec.log_x) log_axis(plot.xAxis);
   if (spec.log_y) log_axis(plot.yAxis);

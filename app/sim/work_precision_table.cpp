@@ -47,10 +47,10 @@ const WorkPrecisionTable& WorkPrecisionTable::builtin() {
   return table;
 }
 
-std::optional<WorkPrecisionRow> WorkPrecisionTable::fastest_within_noise() const {
+std::optional<WorkPrecisionRow> WorkPrecisionTable::fastest_within_noise(double multiple) const {
   std::optional<WorkPrecisionRow> best;
   for (const WorkPrecisionRow& r : rows_) {
-    if (r.replica || !r.stable || !(r.largest_x_noise <= 1.0)) continue;
+    if (r.replica || !r.stable || !(r.largest_x_noise <= multiple)) continue;
     if (!best || r.wall_over_reference < best->wall_over_reference) best = r;
   }
   return best;
@@ -68,6 +68,10 @@ std::optional<WorkPrecisionRow> WorkPrecisionTable::fastest_within(double fracti
 std::optional<WorkPrecisionRow> WorkPrecisionTable::default_setting(QString* why) const {
   if (auto best = fastest_within_noise()) {
     if (why) *why = "the fastest setting within the noise floor of the study's own settings";
+    return best;
+  }
+  if (auto best = fastest_within_noise(kNearNoiseMultiple)) {
+    if (why) *why = QString("no setting was within the noise floor; the fastest within %1 x of it").arg(kNearNoiseMultiple);
     return best;
   }
   for (double fraction : {0.02, 0.05}) {

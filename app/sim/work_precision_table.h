@@ -1,7 +1,8 @@
 // What the approximate levers cost in accuracy, as bench_work_precision measured it on the
 // N = 1000 pillar (resources/work_precision.csv, built in): the GUI's default time step and bar
-// speed-up are its fastest setting within the noise floor (or within 2 %, or 5 %, when no setting
-// is within the floor), and the parameter panel shows the estimated error of the settings typed.
+// speed-up are its fastest setting within the noise floor (or within 1.5 x of it, or 2 %, or 5 %,
+// when no setting is within the floor), and the parameter panel shows the estimated error of the
+// settings typed.
 #pragma once
 #include <QString>
 #include <optional>
@@ -24,12 +25,17 @@ class WorkPrecisionTable {
 
   bool empty() const { return rows_.empty(); }
   const std::vector<WorkPrecisionRow>& rows() const { return rows_; }
-  // The fastest stable setting with every statistic within its noise floor.
-  std::optional<WorkPrecisionRow> fastest_within_noise() const;
+  // The fastest stable setting with every statistic within `multiple` times its noise floor.
+  std::optional<WorkPrecisionRow> fastest_within_noise(double multiple = 1.0) const;
+  // Why 1.5 is the next tier: the floor is the largest error of only 3 or 4 replicas, and one
+  // run scatters about their mean as much as a replica does; in the run to strain 0.2 even
+  // dt = 4e-5 s at S = 1 came out at 1.27 x the floor. Within 1.5 x these replicas cannot tell
+  // a setting from the study's own.
+  static constexpr double kNearNoiseMultiple = 1.5;
   // The fastest stable setting whose largest relative error is at most `fraction`.
   std::optional<WorkPrecisionRow> fastest_within(double fraction) const;
   // The app's default: the fastest within the noise floor, or if none is, the fastest within
-  // 2 %, or else within 5 %; `why` says which.
+  // kNearNoiseMultiple x the floor, or 2 %, or else 5 %; `why` says which.
   std::optional<WorkPrecisionRow> default_setting(QString* why = nullptr) const;
   // The measured setting nearest to (dt, S) (log-log distance); `exact` when it is that one.
   struct Estimate {

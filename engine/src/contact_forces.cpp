@@ -4,55 +4,95 @@
 #include <cmath>
 #include <type_traits>
 
-#include "contact_law.h"
 #include "world_impl.h"
 
 namespace pillar {
 
 namespace {
 
-// Computes the force of each pair of [k0, k1) in contact and calls scatter(pair, force) for
-// them in list order; drops the history of the others. Two passes over chunks of pairs: the
-// first collects the touching pairs without a branch (two thirds of the listed pairs are
-// within the skin but apart, in no order a branch predictor could learn), the second computes
-// them two at a time (ContactLaw::apply_two). kSleep: pairs of two sleepers are left alone (no
-// force, history kept).
-template <bool kRadiusLever, bool kDamping, bool kSleep, class Scatter>
-inline void touching_pair_forces(std::vector<Pair>& pairs, int k0, int k1, const ContactLaw& law,
-                                 const unsigned char* asleep, double& max_overlap, Scatter scatter) {
-  constexpr int kChunk = 256;
-  int touching[kChunk];
-  Lanes lane_overlap{max_overlap, max_overlap};
-  PairForce fa, fb;
-  for (int c0 = k0; c0 < k1; c0 += kChunk) {
-    const int c1 = std::min(k1, c0 + kChunk);
-    int count = 0;
-    for (int k = c0; k < c1; ++k) {
-      Pair& c = pairs[k];
-      const bool skip = kSleep && (asleep[c.i] & asleep[c.j]);
-      const bool in_contact = !skip & law.touching(c);
-      touching[count] = k;
-      count += in_contact;
-      // Apart, with history left: the contact just ended, and its history dies with it (rare,
-      // so this branch is predicted well). u = ut_signed t always, so ut_signed tells.
-      if (!in_contact & !skip & (c.ut_signed != 0.0)) c.ut_x = c.ut_y = c.ut_signed = 0.0;
+// One Cundall-Strack step for a contact; returns F_t along the tangent t = z x n = (-ny, nx).
+// u: elastic shear displacement (in/out), us its signed length along t (in/out); (vtx, vty):
+// tangential slip velocity; (nx, ny): normal. In 2D "remove the normal part of u and restore its
+// length" means: u becomes |u| t, signed by the side of the tangent line u lies on. So one square
+// root serves the rotation and the Coulomb test (|F_t| = k_t |u|), with no division and no
+// branch on sliding.
+inline double shear_update(double& ux, double& uy, double& us, double vtx, double vty, double nx,
+                           double ny, double dt, double kt, double cap_over_kt) {
+  if (vtx == 0.0 && vty == 0.0) {
+    // No slip (two grains at rest, for one): u is already along t, and re-projecting it would
+    // only move |u| by an ulp. Keeping us makes a resting contact repeat its force bit for bit,
+    // which is what lets sleeping grains (sleep.cpp) skip it with no difference at all.
+    const double capped = std::min(std::abs(us), cap_over_kt);
+    if (capped != std::abs(us)) {
+      us = std::copysign(capped, us);
+      ux = -us * ny;
+      uy = us * nx;
     }
-    int q = 0;
-    for (; q + 1 < count; q += 2) {
-      Pair& a = pairs[touching[q]];
-      Pair& b = pairs[touching[q + 1]];
-      law.apply_two<kRadiusLever, kDamping>(a, b, lane_overlap, fa, fb);
-      scatter(a, fa);
-      scatter(b, fb);
-    }
-    if (q < count) {
-      Pair& a = pairs[touching[q]];
-      law.apply<kRadiusLever, kDamping>(a, max_overlap, fa);
-      scatter(a, fa);
-    }
+    return -kt * us;
   }
-  max_overlap = std::max({max_overlap, lane_overlap[0], lane_overlap[1]});
+  ux += vtx * dt;
+  uy += vty * dt;
+  const double along_t = ny * -ux + nx * uy;  // u . t
+  // Coulomb slip: keep |F_t| = mu_g |F_n|, that is |u| <= mu_g F_n / k_t.
+  const double length = std::min(std::sqrt(ux * ux + uy * uy), cap_over_kt);
+  const double signed_u = along_t > 0.0 ? length : (along_t < 0.0 ? -length : 0.0);
+  ux = -signed_u * ny;
+  uy = signed_u * nx;
+  us = signed_u;
+  return -kt * signed_u;
 }
+
+// The contact law of one pair (model.md §3), with its shear history in the pair. Returns false
+// (and drops the history) when the pair is not in contact; otherwise its PairForce.
+
+struct ContactLaw {
+  double kn, kt, mu_over_kt, dt, gamma;
+  const double* __restrict x;
+  const double* __restrict y;
+  const double* __restrict vx;
+  const double* __restrict vy;
+  const double* __restrict om;
+  const double* __restrict rad;
+
+  explicit ContactLaw(const World::Impl& w)
+      : kn(w.params.k_n_N_per_m), kt(w.params.k_t_N_per_m()), mu_over_kt(w.params.mu_grain / kt),
+        dt(w.params.dt_s), gamma(w.params.normal_damping_N_s_per_m), x(w.g.x.data()), y(w.g.y.data()),
+        vx(w.g.vx.data()), vy(w.g.vy.data()), om(w.g.omega.data()), rad(w.g.radius.data()) {}
+
+  template <bool kRadiusLever, bool kDamping>
+  inline bool apply(Pair& c, double& max_overlap, PairForce& out) const {
+    const int i = c.i, j = c.j;
+    const double dx = x[i] - x[j], dy = y[i] - y[j];
+    const double rsum = rad[i] + rad[j];
+    const double r2 = dx * dx + dy * dy;
+    if (r2 >= rsum * rsum) {  // no contact: the history dies with it
+      c.ut_x = 0.0;
+      c.ut_y = 0.0;
+      c.ut_signed = 0.0;
+      return false;
+    }
+    const double r = std::sqrt(r2), inv_r = 1.0 / r;
+    const double nx = dx * inv_r, ny = dy * inv_r;
+    const double delta = rsum - r;
+    max_overlap = std::max(max_overlap, delta);
+    // Lever arms from each centre to the contact point.
+    const double li = kRadiusLever ? rad[i] : 0.5 * r;
+    const double lj = kRadiusLever ? rad[j] : 0.5 * r;
+    // v_rel = v_i - v_j - (l_i w_i + l_j w_j) z x n, with z x n = (-ny, nx).
+    const double spin = li * om[i] + lj * om[j];
+    const double vrx = vx[i] - vx[j] + spin * ny;
+    const double vry = vy[i] - vy[j] - spin * nx;
+    const double vn = vrx * nx + vry * ny;
+    double fn = kn * delta;
+    if constexpr (kDamping) fn = std::max(0.0, fn - gamma * vn);
+    const double vtx = vrx - vn * nx, vty = vry - vn * ny;
+    const double ft = shear_update(c.ut_x, c.ut_y, c.ut_signed, vtx, vty, nx, ny, dt, kt, mu_over_kt * fn);
+    // F on i = F_n n + F_t t, with t = (-ny, nx). Torque on i: (-l_i n) x (F_t t) = -l_i F_t;
+    // on j: (l_j n) x (-F_t t) = -l_j F_t. Equal for the study's lever arm.
+    out = {fn * nx - ft * ny, fn * ny + ft * nx, li * ft, lj * ft};
+    return true;
+  }
+};
 
 // One thread: the pairs in list order, each force scattered to its two grains at once.
 // kSleep: pairs of two sleepers (sleep.cpp) are skipped; the sums of sleepers are then partial,
@@ -66,16 +106,18 @@ void grain_grain(World::Impl& w) {
   double* __restrict fy = g.fy.data();
   double* __restrict tq = g.torque.data();
   double max_overlap = w.max_overlap;
-  std::vector<Pair>& pairs = w.pairs.pairs();
-  touching_pair_forces<kRadiusLever, kDamping, kSleep>(
-      pairs, 0, int(pairs.size()), law, w.asleep.data(), max_overlap, [&](const Pair& c, const PairForce& f) {
+  PairForce f;
+  const unsigned char* asleep = w.asleep.data();
+  for (Pair& c : w.pairs.pairs()) {
+    if (kSleep && (asleep[c.i] & asleep[c.j])) continue;
+    if (!law.apply<kRadiusLever, kDamping>(c, max_overlap, f)) continue;
     fx[c.i] += f.fx;
     fy[c.i] += f.fy;
     fx[c.j] -= f.fx;
     fy[c.j] -= f.fy;
     tq[c.i] -= f.torque_i;
     tq[c.j] -= f.torque_j;
-  });
+  }
   w.max_overlap = max_overlap;
 }
 
@@ -104,6 +146,7 @@ bool grain_grain_blocked(World::Impl& w) {
   auto scatter_blocks = [&](int s) {
     const int b0 = int(std::int64_t(blocks) * s / slices), b1 = int(std::int64_t(blocks) * (s + 1) / slices);
     double max_overlap = t.slice_overlap[s];
+    PairForce f;
     for (int b = b0; b < b1; ++b) {
       const int own_end = std::min(n, (b + 1) * block);
       std::fill(fx + b * block, fx + own_end, 0.0);
@@ -111,8 +154,10 @@ bool grain_grain_blocked(World::Impl& w) {
       std::fill(tq + b * block, tq + own_end, 0.0);
       double* spill = t.spill.data() + size_t(b) * size_t(block) * 3;  // for grains of block b+1
       std::fill(spill, spill + size_t(block) * 3, 0.0);
-      touching_pair_forces<kRadiusLever, kDamping, kSleep>(
-          pairs, t.pair_start[b], t.pair_start[b + 1], law, asleep, max_overlap, [&](const Pair& c, const PairForce& f) {
+      for (int k = t.pair_start[b]; k < t.pair_start[b + 1]; ++k) {
+        Pair& c = pairs[k];
+        if (kSleep && (asleep[c.i] & asleep[c.j])) continue;
+        if (!law.apply<kRadiusLever, kDamping>(c, max_overlap, f)) continue;
         fx[c.i] += f.fx;
         fy[c.i] += f.fy;
         tq[c.i] -= f.torque_i;
@@ -126,7 +171,7 @@ bool grain_grain_blocked(World::Impl& w) {
           sj[1] -= f.fy;
           sj[2] -= f.torque_j;
         }
-      });
+      }
     }
     t.slice_overlap[s] = max_overlap;
   };

@@ -59,6 +59,22 @@ class TstWorkPrecisionTable : public QObject {
     QVERIFY(why.contains("2 %"));
   }
 
+  // With nothing within the floor, a setting within 1.5 x of it comes before a faster one that is
+  // within 2 % but far outside the floor, and before a faster one at 2 x the floor.
+  void defaultPrefersNearTheNoiseFloor() {
+    const QString near = QString(kHeader) +
+                         "1e-05,1,100,1,1,0.04,1,0.04,1,0.04,1,0.04,1,0.04,1,replica\n"
+                         "8e-05,100,3,0.03,1,0.05,1.27,0.01,0.5,0.01,0.5,0.01,0.5,0.05,1.27,sweep\n"
+                         "8e-05,1000,1,0.01,1,0.08,2,0.08,2,0.08,2,0.08,2,0.08,2,sweep\n"
+                         "1e-05,1000,2,0.02,1,0.015,1.6,0.01,1.6,0.01,1.6,0.01,1.6,0.015,1.6,sweep\n";
+    const auto t = sim::WorkPrecisionTable::parse(near);
+    QVERIFY(!t.fastest_within_noise());
+    QString why;
+    const auto d = t.default_setting(&why);
+    QVERIFY(d && d->dt_s == 8e-5 && d->speedup == 100.0);
+    QVERIFY2(why.contains("1.5 x"), qPrintable(why));
+  }
+
   // The table built into the app is bench_work_precision's output and names a default.
   void theBuiltInTableHasADefault() {
     const auto& t = sim::WorkPrecisionTable::builtin();

@@ -47,22 +47,25 @@ const WorkPrecisionTable& WorkPrecisionTable::builtin() {
   return table;
 }
 
-std::optional<WorkPrecisionRow> WorkPrecisionTable::fastest_within_noise(double multiple) const {
+namespace {
+// The fastest stable sweep row (not a replica) that `good` accepts.
+template <class Accept>
+std::optional<WorkPrecisionRow> fastest_where(const std::vector<WorkPrecisionRow>& rows, Accept good) {
   std::optional<WorkPrecisionRow> best;
-  for (const WorkPrecisionRow& r : rows_) {
-    if (r.replica || !r.stable || !(r.largest_x_noise <= multiple)) continue;
+  for (const WorkPrecisionRow& r : rows) {
+    if (r.replica || !r.stable || !good(r)) continue;
     if (!best || r.wall_over_reference < best->wall_over_reference) best = r;
   }
   return best;
 }
+}  // namespace
+
+std::optional<WorkPrecisionRow> WorkPrecisionTable::fastest_within_noise(double multiple) const {
+  return fastest_where(rows_, [&](const WorkPrecisionRow& r) { return r.largest_x_noise <= multiple; });
+}
 
 std::optional<WorkPrecisionRow> WorkPrecisionTable::fastest_within(double fraction) const {
-  std::optional<WorkPrecisionRow> best;
-  for (const WorkPrecisionRow& r : rows_) {
-    if (r.replica || !r.stable || !(r.largest_err <= fraction)) continue;
-    if (!best || r.wall_over_reference < best->wall_over_reference) best = r;
-  }
-  return best;
+  return fastest_where(rows_, [&](const WorkPrecisionRow& r) { return r.largest_err <= fraction; });
 }
 
 std::optional<WorkPrecisionRow> WorkPrecisionTable::default_setting(QString* why) const {

@@ -29,7 +29,7 @@ struct Trial {
 
 // (our choice, within the coarse-to-fine search of model.md §2.5) The search decides jammed or
 // not on states minimised to kSearchTolerance, and only the packing itself (the unjammed end of
-// the final bracket) is minimised on to the study's 1e-12. Why: near jamming that last decade
+// the final bracket) is minimised on to the study's 1e-12. Why: near jamming those last five decades
 // of tolerance is nearly all of the cost (at N = 64000, 825000 FIRE iterations for one state at
 // p = 7.7e-4) and moves p by a few per cent (N = 4000: 2.838e-4 -> 2.732e-4), while the decisions
 // compare p with a target six decades lower. The one decision that matters for the end

@@ -41,7 +41,7 @@ struct PackingOptions {
   int threads = 1;                      // 0: all cores; the packing does not depend on it
   // Also minimise the last jammed state to energy_tolerance and confirm that it stays jammed
   // (if it does not, the search goes on below it). Off by default: it changes nothing in the
-  // packing and is the slowest minimisation of all (22 of 51 min at N = 64000).
+  // packing and is the slowest minimisation of all (at N = 16000, 110 s on top of 23 s).
   bool certify_jammed_neighbour = false;
 };
 

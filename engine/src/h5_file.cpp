@@ -47,7 +47,14 @@ Handle open_file(const std::string& path, Mode mode) {
     hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
     // 1.8 file format: readable by every current HDF5 reader (h5py, MDAnalysis, OVITO).
     H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_LATEST);
-    hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    // Space freed in the file is never reused: appending to a compressed chunk writes the chunk
+    // anew elsewhere, and if the old place were handed out again before the chunk index on disk
+    // points away from it, a kill in between would damage a frame already complete
+    // (tst_crash_safety saw that once). The cost is one abandoned chunk per dataset per frame.
+    hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
+    H5Pset_file_space_strategy(fcpl, H5F_FSPACE_STRATEGY_NONE, 0, 1);
+    hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
+    H5Pclose(fcpl);
     H5Pclose(fapl);
     if (f < 0) fail("cannot create '" + path + "': check that its folder exists and is writable");
     return Handle(f, H5Fclose);

@@ -85,9 +85,9 @@ void create_datasets(hid_t f, hsize_t n) {
   }
   Handle cc = h5::create_rows(f, layout::kContactCount, H5T_NATIVE_INT64, {}, 256, false);
   h5::write_attr(cc.get(), "meaning", std::string("contact rows belonging to each frame, in order"));
-  Handle cp = h5::create_rows(f, layout::kContactPairs, H5T_NATIVE_INT32, {2}, 8192, true);
+  Handle cp = h5::create_rows(f, layout::kContactPairs, H5T_NATIVE_INT32, {2}, 512, true);
   h5::write_attr(cp.get(), "meaning", std::string("grain indices (i < j) of a contact with shear history"));
-  Handle cs = h5::create_rows(f, layout::kContactShear, H5T_NATIVE_DOUBLE, {3}, 8192, true);
+  Handle cs = h5::create_rows(f, layout::kContactShear, H5T_NATIVE_DOUBLE, {3}, 512, true);
   h5::write_attr(cs.get(), "unit", std::string("m"));
   h5::write_attr(cs.get(), "columns", std::vector<std::string>{"ut_x", "ut_y", "ut along t = z x n"});
   Handle fs = h5::create_rows(f, layout::kFrameScalars, H5T_NATIVE_DOUBLE, {2}, 256, false);

@@ -153,7 +153,7 @@ bool grain_grain_blocked(World::Impl& w) {
       std::fill(fy + b * block, fy + own_end, 0.0);
       std::fill(tq + b * block, tq + own_end, 0.0);
       double* spill = t.spill.data() + size_t(b) * size_t(block) * 3;  // for grains of block b+1
-      std::fill(spill, spill + size_t(block) * 3, 0.0);
+      std::fill(spill, spill + size_t(t.spill_end[b] - own_end) * 3, 0.0);
       for (int k = t.pair_start[b]; k < t.pair_start[b + 1]; ++k) {
         Pair& c = pairs[k];
         if (kSleep && (asleep[c.i] & asleep[c.j])) continue;
@@ -179,7 +179,7 @@ bool grain_grain_blocked(World::Impl& w) {
     const int b0 = int(std::int64_t(blocks) * s / slices), b1 = int(std::int64_t(blocks) * (s + 1) / slices);
     for (int b = std::max(b0, 1); b < b1; ++b) {
       const double* spill = t.spill.data() + size_t(b - 1) * size_t(block) * 3;
-      for (int i = b * block; i < std::min(n, (b + 1) * block); ++i, spill += 3) {
+      for (int i = b * block; i < t.spill_end[b - 1]; ++i, spill += 3) {
         fx[i] += spill[0];
         fy[i] += spill[1];
         tq[i] += spill[2];
@@ -262,11 +262,15 @@ bool World::Impl::blocked_order() {
     const std::vector<Pair>& list = pairs.pairs();
     const int blocks = (g.size() + force_block - 1) / force_block;
     t.pair_start.assign(size_t(blocks) + 1, int(list.size()));
+    t.spill_end.resize(size_t(blocks));
+    for (int b = 0; b < blocks; ++b) t.spill_end[b] = std::min(g.size(), (b + 1) * force_block);
     t.reach_ok = true;
     int b = 0;
     for (size_t k = 0; k < list.size(); ++k) {
       while (b <= list[k].i / force_block) t.pair_start[b++] = int(k);
-      if (list[k].j / force_block > list[k].i / force_block + 1) t.reach_ok = false;
+      const int block_of_i = list[k].i / force_block;
+      if (list[k].j / force_block > block_of_i + 1) t.reach_ok = false;
+      t.spill_end[block_of_i] = std::max(t.spill_end[block_of_i], list[k].j + 1);
     }
     while (b < blocks) t.pair_start[b++] = int(list.size());
     t.pair_start[blocks] = int(list.size());

@@ -21,6 +21,9 @@ struct BlockedScratch {
   std::vector<int> pair_start;  // (blocks + 1) first pair of each block
   bool reach_ok = true;         // no pair reaches past the next block
   std::vector<double> spill;    // (blocks x block x 3) forces and torques for the next block
+  // One past the last grain of the next block that a pair of block b reaches: only the spill
+  // up to there is zeroed and added (in the spatial order that is the first rows of the block).
+  std::vector<int> spill_end;
   std::vector<double> slice_overlap;
 };
 

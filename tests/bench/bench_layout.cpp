@@ -5,6 +5,10 @@
 //   shuffled       the same state with the grains in random order: what spatial sorting buys
 //   skin=<s>       another Verlet skin (in D): rebuilds against list length
 //   blocked        the blocked force sum (the threaded path) on one thread, at any N
+//   tiled16        16 copies of the state side by side, 5 D apart (16 N grains, copy after
+//                  copy): the same physics in 16 times the memory. Against the real 16 N
+//                  pillar it separates what cache size costs from what the bigger pillar's
+//                  state costs (more contacts, other sliding) in "cost linear in N".
 // Every variant gives the same trajectory statistics; skin and blocked give the same bits
 // (tst_determinism). Rounds visit every variant in turn, and a row gives the fastest round.
 // Prints CSV: n,variant,ns_per_grain_step,ratio_to_built,listed_pairs_per_grain,rebuilds
@@ -56,6 +60,45 @@ pillar::WorldState renumbered(const pillar::WorldState& s, const std::vector<int
   return out;
 }
 
+// `copies` copies of the state side by side, `gap_m` apart, numbered copy after copy.
+pillar::WorldState tiled(const pillar::WorldState& s, int copies, double gap_m) {
+  pillar::WorldState out = s;
+  const int n = int(s.x_m.size());
+  const double xmin = *std::min_element(s.x_m.begin(), s.x_m.end());
+  const double xmax = *std::max_element(s.x_m.begin(), s.x_m.end());
+  const double shift = xmax - xmin + 2 * *std::max_element(s.radius_m.begin(), s.radius_m.end()) + gap_m;
+  out.params.n_grains = copies * n;
+  out.contacts.clear();
+  for (int k = 1; k <= copies; ++k) {
+    auto append = [&](auto& dst, const auto& src) {
+      if (k > 1) dst.insert(dst.end(), src.begin(), src.end());
+    };
+    if (k > 1) {
+      for (double x : s.x_m) out.x_m.push_back(x + (k - 1) * shift);
+      for (int id : s.id) out.id.push_back(id + (k - 1) * n);
+    }
+    append(out.y_m, s.y_m);
+    append(out.vx_m_per_s, s.vx_m_per_s);
+    append(out.vy_m_per_s, s.vy_m_per_s);
+    append(out.omega_rad_per_s, s.omega_rad_per_s);
+    append(out.fx_N, s.fx_N);
+    append(out.fy_N, s.fy_N);
+    append(out.torque_N_m, s.torque_N_m);
+    append(out.radius_m, s.radius_m);
+    append(out.species, s.species);
+    append(out.ut_top_m, s.ut_top_m);
+    append(out.ut_bottom_m, s.ut_bottom_m);
+    for (pillar::ContactRecord c : s.contacts) {
+      c.i += (k - 1) * n;
+      c.j += (k - 1) * n;
+      out.contacts.push_back(c);
+    }
+  }
+  out.bar_force_N = copies * s.bar_force_N;
+  out.bar_work_J = copies * s.bar_work_J;
+  return out;
+}
+
 struct Variant {
   std::string name;
   pillar::WorldState state;
@@ -92,12 +135,14 @@ int main(int argc, char** argv) {
       variants.push_back(v);
     }
     variants.push_back({"blocked", built, true});
+    variants.push_back({"tiled16", tiled(built, 16, 5 * p.diameter_large_m)});
     std::vector<std::vector<double>> ns(variants.size());
     std::vector<double> pairs_per_grain(variants.size());
     std::vector<long> rebuilds(variants.size());
     for (int round = 0; round < repeat; ++round) {
       for (size_t v = 0; v < variants.size(); ++v) {
         pillar::World flow(variants[v].state);
+        const int grains = int(variants[v].state.x_m.size());
         // The blocked sum from N = 0 on, in blocks of 1/4 of the grains (as at N = 16000).
         if (variants[v].blocked) flow.set_threads(1, 0, std::max(16, n / 4));
         else flow.set_threads(1);
@@ -105,8 +150,8 @@ int main(int argc, char** argv) {
         flow.advance(200);  // warm-up
         const auto t0 = std::chrono::steady_clock::now();
         flow.advance(timed_steps);
-        ns[v].push_back(1e9 * bench::seconds_since(t0) / (double(timed_steps) * n));
-        pairs_per_grain[v] = double(flow.pair_list_size()) / n;
+        ns[v].push_back(1e9 * bench::seconds_since(t0) / (double(timed_steps) * grains));
+        pairs_per_grain[v] = double(flow.pair_list_size()) / grains;
         rebuilds[v] = flow.profile().rebuilds;
       }
     }

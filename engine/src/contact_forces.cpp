@@ -18,18 +18,6 @@ namespace {
 // branch on sliding.
 inline double shear_update(double& ux, double& uy, double& us, double vtx, double vty, double nx,
                            double ny, double dt, double kt, double cap_over_kt) {
-  if (vtx == 0.0 && vty == 0.0) {
-    // No slip (two grains at rest, for one): u is already along t, and re-projecting it would
-    // only move |u| by an ulp. Keeping us makes a resting contact repeat its force bit for bit,
-    // which is what lets sleeping grains (sleep.cpp) skip it with no difference at all.
-    const double capped = std::min(std::abs(us), cap_over_kt);
-    if (capped != std::abs(us)) {
-      us = std::copysign(capped, us);
-      ux = -us * ny;
-      uy = us * nx;
-    }
-    return -kt * us;
-  }
   ux += vtx * dt;
   uy += vty * dt;
   const double along_t = ny * -ux + nx * uy;  // u . t
@@ -40,6 +28,22 @@ inline double shear_update(double& ux, double& uy, double& us, double vtx, doubl
   uy = signed_u * nx;
   us = signed_u;
   return -kt * signed_u;
+}
+
+// The same step for a contact of two grains at rest (v = 0 and omega = 0 for both): no slip,
+// and no grain moved since the last step, so n is unchanged and u is already along t;
+// re-projecting it would only move |u| by an ulp. Keeping us makes a resting contact repeat its
+// force bit for bit, which is what lets sleeping grains (sleep.cpp) skip it with no difference
+// at all. Only a smaller Coulomb cap (a smaller overlap) can change u.
+inline double shear_at_rest(double& ux, double& uy, double& us, double nx, double ny, double kt,
+                            double cap_over_kt) {
+  const double capped = std::min(std::abs(us), cap_over_kt);
+  if (capped != std::abs(us)) {
+    us = std::copysign(capped, us);
+    ux = -us * ny;
+    uy = us * nx;
+  }
+  return -kt * us;
 }
 
 // The contact law of one pair (model.md §3), with its shear history in the pair. Returns false
@@ -78,15 +82,24 @@ struct ContactLaw {
     // Lever arms from each centre to the contact point.
     const double li = kRadiusLever ? rad[i] : 0.5 * r;
     const double lj = kRadiusLever ? rad[j] : 0.5 * r;
-    // v_rel = v_i - v_j - (l_i w_i + l_j w_j) z x n, with z x n = (-ny, nx).
-    const double spin = li * om[i] + lj * om[j];
-    const double vrx = vx[i] - vx[j] + spin * ny;
-    const double vry = vy[i] - vy[j] - spin * nx;
-    const double vn = vrx * nx + vry * ny;
-    double fn = kn * delta;
-    if constexpr (kDamping) fn = std::max(0.0, fn - gamma * vn);
-    const double vtx = vrx - vn * nx, vty = vry - vn * ny;
-    const double ft = shear_update(c.ut_x, c.ut_y, c.ut_signed, vtx, vty, nx, ny, dt, kt, mu_over_kt * fn);
+    double fn = kn * delta, ft;
+    // Tested on the loaded velocities, not on v_rel: in the study's flow about half of the
+    // contacts are at rest, in no predictable order, and a mispredicted branch that resolves
+    // right after the loads costs far less than one at the end of the chain of roots.
+    const bool at_rest = (vx[i] == 0.0) & (vy[i] == 0.0) & (om[i] == 0.0) & (vx[j] == 0.0) &
+                         (vy[j] == 0.0) & (om[j] == 0.0);
+    if (at_rest) {  // v_rel = 0, so no damping either
+      ft = shear_at_rest(c.ut_x, c.ut_y, c.ut_signed, nx, ny, kt, mu_over_kt * fn);
+    } else {
+      // v_rel = v_i - v_j - (l_i w_i + l_j w_j) z x n, with z x n = (-ny, nx).
+      const double spin = li * om[i] + lj * om[j];
+      const double vrx = vx[i] - vx[j] + spin * ny;
+      const double vry = vy[i] - vy[j] - spin * nx;
+      const double vn = vrx * nx + vry * ny;
+      if constexpr (kDamping) fn = std::max(0.0, fn - gamma * vn);
+      const double vtx = vrx - vn * nx, vty = vry - vn * ny;
+      ft = shear_update(c.ut_x, c.ut_y, c.ut_signed, vtx, vty, nx, ny, dt, kt, mu_over_kt * fn);
+    }
     // F on i = F_n n + F_t t, with t = (-ny, nx). Torque on i: (-l_i n) x (F_t t) = -l_i F_t;
     // on j: (l_j n) x (-F_t t) = -l_j F_t. Equal for the study's lever arm.
     out = {fn * nx - ft * ny, fn * ny + ft * nx, li * ft, lj * ft};

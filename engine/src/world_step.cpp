@@ -22,6 +22,25 @@ double seconds_since(Clock::time_point t0) {
 }
 }  // namespace
 
+namespace {
+// The kick and drift of grains [i0, i1), each one's squared displacement since the rebuild into
+// disp2: one loop with no control flow, which the compiler vectorizes.
+void kick_drift_range(double dt, double* __restrict x, double* __restrict y, double* __restrict vx,
+                      double* __restrict vy, const double* __restrict fx, const double* __restrict fy,
+                      const double* __restrict inv_m, const double* __restrict xr,
+                      const double* __restrict yr, int i0, int i1, double* __restrict disp2) {
+  const double half_dt = 0.5 * dt;
+  for (int i = i0; i < i1; ++i) {
+    vx[i] += half_dt * fx[i] * inv_m[i];
+    vy[i] += half_dt * fy[i] * inv_m[i];
+    x[i] += dt * vx[i];
+    y[i] += dt * vy[i];
+    const double dx = x[i] - xr[i], dy = y[i] - yr[i];
+    disp2[i - i0] = dx * dx + dy * dy;
+  }
+}
+}  // namespace
+
 double World::Impl::kick_and_drift() {
   const double dt = params.dt_s, half_dt = 0.5 * dt;
   double* __restrict x = g.x.data();
@@ -50,8 +69,14 @@ double World::Impl::kick_and_drift() {
   }
   double slice_max[64] = {};
   for_grain_slices([&](int i0, int i1, int slice) {
+    constexpr int kChunk = 256;
+    double disp2[kChunk];
     double max_disp2 = 0;
-    for (int i = i0; i < i1; ++i) max_disp2 = std::max(max_disp2, kick_drift(i));
+    for (int c0 = i0; c0 < i1; c0 += kChunk) {
+      const int c1 = std::min(i1, c0 + kChunk);
+      kick_drift_range(dt, x, y, vx, vy, fx, fy, inv_m, xr, yr, c0, c1, disp2);
+      for (int k = 0; k < c1 - c0; ++k) max_disp2 = std::max(max_disp2, disp2[k]);
+    }
     slice_max[slice] = max_disp2;
   });
   disp2_bound = *std::max_element(slice_max, slice_max + 64);

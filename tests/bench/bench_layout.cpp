@@ -5,14 +5,15 @@
 //   shuffled       the same state with the grains in random order: what spatial sorting buys
 //   skin=<s>       another Verlet skin (in D): rebuilds against list length
 //   blocked        the blocked force sum (the threaded path) on one thread, at any N
-//   tiled16        16 copies of the state side by side, 5 D apart (16 N grains, copy after
-//                  copy): the same physics in 16 times the memory. Against the real 16 N
-//                  pillar it separates what cache size costs from what the bigger pillar's
-//                  state costs (more contacts, other sliding) in "cost linear in N".
+//   tiled<K>       K copies of the state side by side, 5 D apart (K N grains, copy after
+//                  copy; --tiles, default 16): the same physics in K times the memory. Against
+//                  the real K N pillar it separates what cache size costs from what the bigger
+//                  pillar's state costs (more contacts, more of them sliding) in "cost linear
+//                  in N".
 // Every variant gives the same trajectory statistics; skin and blocked give the same bits
 // (tst_determinism). Rounds visit every variant in turn, and a row gives the fastest round.
 // Prints CSV: n,variant,ns_per_grain_step,ratio_to_built,listed_pairs_per_grain,rebuilds
-// Usage: bench_layout [--n 1000,16000] [--steps 3000] [--repeat 5] [--packings DIR]
+// Usage: bench_layout [--n 1000,16000] [--steps 3000] [--repeat 5] [--packings DIR] [--tiles 16,64]
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -112,11 +113,13 @@ int main(int argc, char** argv) {
   long timed_steps = 3000;
   int repeat = 5;
   std::string dir = "bench-packings";
+  std::vector<int> tiles{16};
   for (int k = 1; k + 1 < argc; k += 2) {
     if (!std::strcmp(argv[k], "--n")) sizes = bench::int_list(argv[k + 1]);
     else if (!std::strcmp(argv[k], "--steps")) timed_steps = std::atol(argv[k + 1]);
     else if (!std::strcmp(argv[k], "--repeat")) repeat = std::max(1, std::atoi(argv[k + 1]));
     else if (!std::strcmp(argv[k], "--packings")) dir = argv[k + 1];
+    else if (!std::strcmp(argv[k], "--tiles")) tiles = bench::int_list(argv[k + 1]);
   }
   std::printf("n,variant,ns_per_grain_step,ratio_to_built,listed_pairs_per_grain,rebuilds\n");
   for (int n : sizes) {
@@ -135,7 +138,8 @@ int main(int argc, char** argv) {
       variants.push_back(v);
     }
     variants.push_back({"blocked", built, true});
-    variants.push_back({"tiled16", tiled(built, 16, 5 * p.diameter_large_m)});
+    for (int copies : tiles)
+      if (copies > 1) variants.push_back({"tiled" + std::to_string(copies), tiled(built, copies, 5 * p.diameter_large_m)});
     std::vector<std::vector<double>> ns(variants.size());
     std::vector<double> pairs_per_grain(variants.size());
     std::vector<long> rebuilds(variants.size());

@@ -1,10 +1,81 @@
 // Grain-substrate friction with the sticking rule (model.md §3), applied to the summed contact
 // forces, then the second half kick of velocity Verlet and the first-order rotation update.
 #include <cmath>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "world_impl.h"
 
 namespace pillar {
+
+#if defined(__SSE2__)
+namespace {
+
+// The substrate rule and the kicks for two grains at a time in SSE2 lanes, for the step on
+// every grain. Each lane computes every outcome (one root and one division serve both moving
+// cases) and keeps its own, with masks instead of branches: in plastic flow about half of the
+// grains stick, in no predictable order. The operations per lane are those of `finish` in the
+// same order, so the results are the same bits (tst_determinism, bench_engine against the
+// scalar build).
+struct SubstrateLanes {
+  double* __restrict vx;
+  double* __restrict vy;
+  double* __restrict om;
+  double* __restrict fx;
+  double* __restrict fy;
+  double* __restrict tq;
+  const double* __restrict f_static;
+  const double* __restrict t_max;
+  const double* __restrict xi_w;
+  const double* __restrict inv_m;
+  const double* __restrict inv_i;
+
+  // Grains [i0, i1) with i1 - i0 even.
+  void run(double dt, double xi_v, int i0, int i1) const {
+    const __m128d half_dt = _mm_set1_pd(0.5 * dt), dt2 = _mm_set1_pd(dt);
+    const __m128d xi_v2 = _mm_set1_pd(xi_v * xi_v);
+    const __m128d sign = _mm_set1_pd(-0.0);
+    auto select = [](__m128d mask, __m128d a, __m128d b) { return _mm_or_pd(_mm_and_pd(mask, a), _mm_andnot_pd(mask, b)); };
+    for (int i = i0; i < i1; i += 2) {
+      __m128d v_x = _mm_loadu_pd(vx + i), v_y = _mm_loadu_pd(vy + i);
+      __m128d f_x = _mm_loadu_pd(fx + i), f_y = _mm_loadu_pd(fy + i);
+      const __m128d fs = _mm_loadu_pd(f_static + i);
+      const __m128d v2 = _mm_add_pd(_mm_mul_pd(v_x, v_x), _mm_mul_pd(v_y, v_y));
+      const __m128d f2 = _mm_add_pd(_mm_mul_pd(f_x, f_x), _mm_mul_pd(f_y, f_y));
+      const __m128d sticks = _mm_and_pd(_mm_cmplt_pd(v2, xi_v2), _mm_cmple_pd(f2, _mm_mul_pd(fs, fs)));
+      const __m128d moving = _mm_cmpge_pd(v2, xi_v2);
+      // Kinetic friction against the motion, or (slow but pushed past the static limit) against
+      // the push. A sticking lane may divide by zero here; its result is dropped.
+      const __m128d k = _mm_div_pd(fs, _mm_sqrt_pd(select(moving, v2, f2)));
+      const __m128d fx_moved = _mm_sub_pd(f_x, _mm_mul_pd(k, select(moving, v_x, f_x)));
+      const __m128d fy_moved = _mm_sub_pd(f_y, _mm_mul_pd(k, select(moving, v_y, f_y)));
+      f_x = _mm_andnot_pd(sticks, fx_moved);
+      f_y = _mm_andnot_pd(sticks, fy_moved);
+      v_x = _mm_andnot_pd(sticks, v_x);
+      v_y = _mm_andnot_pd(sticks, v_y);
+      // Rotation.
+      __m128d w = _mm_loadu_pd(om + i), t = _mm_loadu_pd(tq + i);
+      const __m128d t_lim = _mm_loadu_pd(t_max + i), xi_lim = _mm_loadu_pd(xi_w + i);
+      const __m128d w_abs = _mm_andnot_pd(sign, w), t_abs = _mm_andnot_pd(sign, t);
+      const __m128d holds = _mm_and_pd(_mm_cmplt_pd(w_abs, xi_lim), _mm_cmple_pd(t_abs, t_lim));
+      const __m128d spinning = _mm_cmpge_pd(w_abs, xi_lim);
+      const __m128d against = _mm_or_pd(t_lim, _mm_and_pd(sign, select(spinning, w, t)));  // copysign
+      t = _mm_andnot_pd(holds, _mm_sub_pd(t, against));
+      w = _mm_andnot_pd(holds, w);
+      _mm_storeu_pd(fx + i, f_x);
+      _mm_storeu_pd(fy + i, f_y);
+      _mm_storeu_pd(tq + i, t);
+      const __m128d im = _mm_loadu_pd(inv_m + i);
+      _mm_storeu_pd(vx + i, _mm_add_pd(v_x, _mm_mul_pd(_mm_mul_pd(half_dt, f_x), im)));
+      _mm_storeu_pd(vy + i, _mm_add_pd(v_y, _mm_mul_pd(_mm_mul_pd(half_dt, f_y), im)));
+      _mm_storeu_pd(om + i, _mm_add_pd(w, _mm_mul_pd(_mm_mul_pd(dt2, t), _mm_loadu_pd(inv_i + i))));
+    }
+  }
+};
+
+}  // namespace
+#endif
 
 void World::Impl::substrate_and_kick() {
   const double dt = params.dt_s, half_dt = 0.5 * dt;
@@ -64,6 +135,17 @@ void World::Impl::substrate_and_kick() {
     }
     return;
   }
+#if defined(__SSE2__)
+  if (friction) {
+    const SubstrateLanes lanes{vx, vy, om, fx, fy, tq, f_static_of, t_max_of, xi_w_of, inv_m, inv_i};
+    for_grain_slices([&](int i0, int i1, int) {
+      const int paired_end = i0 + (i1 - i0) / 2 * 2;
+      lanes.run(dt, xi_v, i0, paired_end);
+      for (int i = paired_end; i < i1; ++i) finish(i);
+    });
+    return;
+  }
+#endif
   for_grain_slices([&](int i0, int i1, int) {
     for (int i = i0; i < i1; ++i) finish(i);
   });

@@ -91,13 +91,30 @@ struct ContactLaw {
     if (at_rest) {  // v_rel = 0, so no damping either
       ft = shear_at_rest(c.ut_x, c.ut_y, c.ut_signed, nx, ny, kt, mu_over_kt * fn);
     } else {
-      // v_rel = v_i - v_j - (l_i w_i + l_j w_j) z x n, with z x n = (-ny, nx).
-      const double spin = li * om[i] + lj * om[j];
-      const double vrx = vx[i] - vx[j] + spin * ny;
-      const double vry = vy[i] - vy[j] - spin * nx;
-      const double vn = vrx * nx + vry * ny;
-      if constexpr (kDamping) fn = std::max(0.0, fn - gamma * vn);
-      const double vtx = vrx - vn * nx, vty = vry - vn * ny;
+      double vtx, vty;
+      if constexpr (kRadiusLever) {
+        // v_rel = v_i - v_j - (l_i w_i + l_j w_j) z x n, with z x n = (-ny, nx).
+        const double spin = li * om[i] + lj * om[j];
+        const double vrx = vx[i] - vx[j] + spin * ny;
+        const double vry = vy[i] - vy[j] - spin * nx;
+        const double vn = vrx * nx + vry * ny;
+        if constexpr (kDamping) fn = std::max(0.0, fn - gamma * vn);
+        vtx = vrx - vn * nx;
+        vty = vry - vn * ny;
+      } else {
+        // The same with l_i = l_j = r/2, written on d = r n so that the slip, and the root of
+        // the shear step after it, need not wait for r and 1/r: (r/2) n = d/2, and the normal
+        // part (v.n) n = (v.d) d / r^2, with 1/r^2 divided alongside the root.
+        const double inv_r2 = 1.0 / r2;
+        const double half_spin = 0.5 * (om[i] + om[j]);
+        const double vrx = vx[i] - vx[j] + half_spin * dy;
+        const double vry = vy[i] - vy[j] - half_spin * dx;
+        const double vr_d = vrx * dx + vry * dy;  // r v_n
+        if constexpr (kDamping) fn = std::max(0.0, fn - gamma * vr_d * inv_r);
+        const double normal_over_r = vr_d * inv_r2;
+        vtx = vrx - normal_over_r * dx;
+        vty = vry - normal_over_r * dy;
+      }
       ft = shear_update(c.ut_x, c.ut_y, c.ut_signed, vtx, vty, nx, ny, dt, kt, mu_over_kt * fn);
     }
     // F on i = F_n n + F_t t, with t = (-ny, nx). Torque on i: (-l_i n) x (F_t t) = -l_i F_t;

@@ -48,12 +48,9 @@ int thread_count(const Args& args, int fallback) {
 }
 
 pillar::Packing make_packing(const pillar::Params& p, bool quiet, int threads, bool certify = false) {
-  pillar::PackingOptions opt;
+  pillar::PackingOptions opt = pillar::packing_options_for(p);
   opt.threads = threads;
   opt.certify_jammed_neighbour = certify;
-  opt.n = p.n_grains;
-  opt.seed = p.seed;
-  opt.small_over_large = p.diameter_small_m / p.diameter_large_m;
   ProgressBar bar("packing", !quiet);
   auto packing = pillar::generate_packing(opt, p.diameter_large_m, [&](double f, const std::string& s) {
     bar.update(f, 1.0, s);

@@ -85,10 +85,7 @@ void SimWorker::start_run(const pillar::Params& p) {
   const bool repack = !world_ || p.n_grains != packing_.n || p.seed != packing_.seed ||
                       p.diameter_small_m / p.diameter_large_m != params_.diameter_small_m / params_.diameter_large_m;
   if (repack) {
-    pillar::PackingOptions opt;
-    opt.n = p.n_grains;
-    opt.seed = p.seed;
-    opt.small_over_large = p.diameter_small_m / p.diameter_large_m;
+    const pillar::PackingOptions opt = pillar::packing_options_for(p);
     emit packing_progress(0.0, "generating the packing");
     packing_ = pillar::generate_packing(opt, p.diameter_large_m, [this](double f, const std::string& s) {
       emit packing_progress(f, QString::fromStdString(s));

@@ -13,6 +13,7 @@
 #include "packing_system.h"
 #include "pillar/errors.h"
 #include "pillar/packing.h"
+#include "pillar/params.h"
 #include "pillar/random.h"
 
 namespace pillar {
@@ -84,6 +85,14 @@ Packing make_pillar(const PackingSystem& s, const std::vector<Species>& species,
 }
 
 }  // namespace
+
+PackingOptions packing_options_for(const Params& p) {
+  PackingOptions opt;
+  opt.n = p.n_grains;
+  opt.seed = p.seed;
+  opt.small_over_large = std::round(p.diameter_small_m / p.diameter_large_m * 1e12) / 1e12;
+  return opt;
+}
 
 Packing generate_packing(const PackingOptions& opt, double d_large_m, const ProgressFn& progress) {
   if (opt.n < 50 || opt.n > 200000)

@@ -45,6 +45,13 @@ struct PackingOptions {
   bool certify_jammed_neighbour = false;
 };
 
+struct Params;
+// The generator's options for a run's parameters (N, seed, d/D). d/D comes from two SI lengths
+// and is the study's 3/4 only up to rounding (4.7625e-3 / 6.35e-3 = 0.7500000000000001); the
+// packing follows the radii's last bit, so the ratio is rounded to 12 digits. The CLI, the app
+// and the benchmarks (which use the default 0.75) then build the same packing from (N, seed).
+PackingOptions packing_options_for(const Params& p);
+
 // Progress callback: fraction in [0,1] (an estimate) and a short status line.
 using ProgressFn = std::function<void(double fraction, const std::string& status)>;
 

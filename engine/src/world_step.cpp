@@ -20,9 +20,7 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
-}  // namespace
 
-namespace {
 // The kick and drift of grains [i0, i1), each one's squared displacement since the rebuild into
 // disp2: one loop with no control flow, which the compiler vectorizes.
 void kick_drift_range(double dt, double* __restrict x, double* __restrict y, double* __restrict vx,
@@ -42,7 +40,7 @@ void kick_drift_range(double dt, double* __restrict x, double* __restrict y, dou
 }  // namespace
 
 double World::Impl::kick_and_drift() {
-  const double dt = params.dt_s, half_dt = 0.5 * dt;
+  const double dt = params.dt_s;
   double* __restrict x = g.x.data();
   double* __restrict y = g.y.data();
   double* __restrict vx = g.vx.data();
@@ -52,19 +50,15 @@ double World::Impl::kick_and_drift() {
   const double* __restrict inv_m = g.inv_mass.data();
   const double* __restrict xr = x_ref.data();
   const double* __restrict yr = y_ref.data();
-  auto kick_drift = [&](int i) {
-    vx[i] += half_dt * fx[i] * inv_m[i];
-    vy[i] += half_dt * fy[i] * inv_m[i];
-    x[i] += dt * vx[i];
-    y[i] += dt * vy[i];
-    const double dx = x[i] - xr[i], dy = y[i] - yr[i];
-    return dx * dx + dy * dy;
-  };
   if (moving_valid) {
     // Stuck grains (v = 0, F = 0) would not move: only the others drift. The largest
     // displacement then is a bound (a grain may have moved back since), which only makes a
     // rebuild come earlier, and rebuilds never change results.
-    for (int i : moving) disp2_bound = std::max(disp2_bound, kick_drift(i));
+    for (int i : moving) {
+      double disp2;
+      kick_drift_range(dt, x, y, vx, vy, fx, fy, inv_m, xr, yr, i, i + 1, &disp2);
+      disp2_bound = std::max(disp2_bound, disp2);
+    }
     return disp2_bound;
   }
   double slice_max[64] = {};

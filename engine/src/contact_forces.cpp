@@ -30,6 +30,24 @@ inline double shear_update(double& ux, double& uy, double& us, double vtx, doubl
   return -kt * signed_u;
 }
 
+// The same step for the study's lever arm, written on d = r n, from a = r (w . t) and
+// b = r (w . n) for w = u + v_t dt: v_t is normal to n and has v_t . t = v_rel . t, so
+// a = u . t_d + dt v_rel . t_d and b = u . d with t_d = z x d = r t, and |w| = sqrt(a^2 + b^2) / r.
+// The same model as shear_update, with neither v_t nor 1/r^2: its root waits only for the loads,
+// and the core's one divider has one division less to do per contact.
+inline double shear_update_on_d(double& ux, double& uy, double& us, double v_rel_td, double dx, double dy,
+                                double nx, double ny, double inv_r, double dt, double kt,
+                                double cap_over_kt) {
+  const double a = (dx * uy - dy * ux) + dt * v_rel_td;
+  const double b = dx * ux + dy * uy;
+  const double length = std::min(std::sqrt(a * a + b * b) * inv_r, cap_over_kt);
+  const double signed_u = a > 0.0 ? length : (a < 0.0 ? -length : 0.0);
+  ux = -signed_u * ny;
+  uy = signed_u * nx;
+  us = signed_u;
+  return -kt * signed_u;
+}
+
 // The same step for a contact of two grains at rest (v = 0 and omega = 0 for both): no slip,
 // and no grain moved since the last step, so n is unchanged and u is already along t;
 // re-projecting it would only move |u| by an ulp. Keeping us makes a resting contact repeat its
@@ -91,7 +109,6 @@ struct ContactLaw {
     if (at_rest) {  // v_rel = 0, so no damping either
       ft = shear_at_rest(c.ut_x, c.ut_y, c.ut_signed, nx, ny, kt, mu_over_kt * fn);
     } else {
-      double vtx, vty;
       if constexpr (kRadiusLever) {
         // v_rel = v_i - v_j - (l_i w_i + l_j w_j) z x n, with z x n = (-ny, nx).
         const double spin = li * om[i] + lj * om[j];
@@ -99,23 +116,19 @@ struct ContactLaw {
         const double vry = vy[i] - vy[j] - spin * nx;
         const double vn = vrx * nx + vry * ny;
         if constexpr (kDamping) fn = std::max(0.0, fn - gamma * vn);
-        vtx = vrx - vn * nx;
-        vty = vry - vn * ny;
+        const double vtx = vrx - vn * nx, vty = vry - vn * ny;
+        ft = shear_update(c.ut_x, c.ut_y, c.ut_signed, vtx, vty, nx, ny, dt, kt, mu_over_kt * fn);
       } else {
-        // The same with l_i = l_j = r/2, written on d = r n so that the slip, and the root of
-        // the shear step after it, need not wait for r and 1/r: (r/2) n = d/2, and the normal
-        // part (v.n) n = (v.d) d / r^2, with 1/r^2 divided alongside the root.
-        const double inv_r2 = 1.0 / r2;
+        // l_i = l_j = r/2: (r/2)(w_i + w_j) z x n = s t_d with s = (w_i + w_j)/2 and
+        // t_d = z x d = (-dy, dx), so v_rel = dv - s t_d, v_rel . t_d = dv x d - s r^2 and
+        // v_rel . d = dv . d.
+        const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j];
         const double half_spin = 0.5 * (om[i] + om[j]);
-        const double vrx = vx[i] - vx[j] + half_spin * dy;
-        const double vry = vy[i] - vy[j] - half_spin * dx;
-        const double vr_d = vrx * dx + vry * dy;  // r v_n
-        if constexpr (kDamping) fn = std::max(0.0, fn - gamma * vr_d * inv_r);
-        const double normal_over_r = vr_d * inv_r2;
-        vtx = vrx - normal_over_r * dx;
-        vty = vry - normal_over_r * dy;
+        if constexpr (kDamping) fn = std::max(0.0, fn - gamma * (dvx * dx + dvy * dy) * inv_r);
+        const double v_rel_td = (dvy * dx - dvx * dy) - half_spin * r2;
+        ft = shear_update_on_d(c.ut_x, c.ut_y, c.ut_signed, v_rel_td, dx, dy, nx, ny, inv_r, dt, kt,
+                               mu_over_kt * fn);
       }
-      ft = shear_update(c.ut_x, c.ut_y, c.ut_signed, vtx, vty, nx, ny, dt, kt, mu_over_kt * fn);
     }
     // F on i = F_n n + F_t t, with t = (-ny, nx). Torque on i: (-l_i n) x (F_t t) = -l_i F_t;
     // on j: (l_j n) x (-F_t t) = -l_j F_t. Equal for the study's lever arm.

@@ -4,7 +4,7 @@
 //   n,ns_per_grain_step,contacts_per_grain,peak_mb
 // peak_mb is the process's peak resident memory after that N (packing generation included).
 // Usage: bench_engine [--n 1000,4000,16000] [--steps 3000] [--packings DIR] [--skin D] [--threads 1,2]
-//                     [--lever radius] [--lammps-data DIR] [--quick-packing-from N]
+//                     [--lever radius] [--lammps-data DIR] [--quick-packing-from N] [--clock cpu] [--states DIR]
 // --quick-packing-from N: from N grains on, time a pillar stopped just above jamming (see
 // bench::cached_packing), for N = 64000 until the full packing protocol is fast enough.
 // --lever radius uses LAMMPS's lever arm (gran/hooke/history); --lammps-data writes the state the
@@ -14,11 +14,18 @@
 // sizes see the same load on this shared machine; a row gives the fastest round (the least
 // disturbed) and adds the columns median_ns and ratio_to_first_n (fastest over the first N's
 // fastest, the figure for "cost linear in N").
+// --states DIR: keep each compressed pillar as DIR/flow_<n>.h5 and time from it when it is there,
+// so that two builds are timed on the same state (a change of rounding makes the compression
+// end elsewhere) and the compression runs once.
+// --clock cpu: time by the thread's CPU time instead of the wall clock, so that a host busy with
+// other work (time slices lost to it) does not count; one thread only.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <sstream>
+#include <time.h>
 #include <vector>
 
 #include "bench_common.h"
@@ -34,6 +41,8 @@ int main(int argc, char** argv) {
   std::string lammps_dir;
   int quick_from = 1 << 30;
   int repeat = 1;
+  bool cpu_clock = false;
+  std::string states_dir;
   for (int k = 1; k + 1 < argc; k += 2) {
     if (!std::strcmp(argv[k], "--n")) {
       sizes = bench::int_list(argv[k + 1]);
@@ -51,10 +60,23 @@ int main(int argc, char** argv) {
       quick_from = std::atoi(argv[k + 1]);
     } else if (!std::strcmp(argv[k], "--repeat")) {
       repeat = std::max(1, std::atoi(argv[k + 1]));
+    } else if (!std::strcmp(argv[k], "--states")) {
+      states_dir = argv[k + 1];
+    } else if (!std::strcmp(argv[k], "--clock")) {
+      cpu_clock = !std::strcmp(argv[k + 1], "cpu");
     } else if (!std::strcmp(argv[k], "--lammps-data")) {
       lammps_dir = argv[k + 1];
     }
   }
+  if (cpu_clock && (thread_counts.size() > 1 || thread_counts[0] != 1)) {
+    std::fprintf(stderr, "--clock cpu times one thread: it cannot be used with --threads\n");
+    return 2;
+  }
+  auto now_s = [cpu_clock] {
+    timespec ts;
+    clock_gettime(cpu_clock ? CLOCK_THREAD_CPUTIME_ID : CLOCK_MONOTONIC, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+  };
   // With --threads the rows also give the thread count and the largest difference in x (in D)
   // from the first count's run after the same steps: threads must not change the trajectory.
   const bool with_threads_column = thread_counts.size() > 1 || thread_counts[0] != 1;
@@ -72,7 +94,21 @@ int main(int argc, char** argv) {
     p.n_grains = n;
     p.skin_over_D = skin_D;
     if (radius_lever) p.lever_arm = pillar::LeverArm::Radius;
-    pillar::WorldState s = bench::plastic_flow_state(packing, p);
+    const std::string kept = states_dir.empty() ? "" : states_dir + "/flow_" + std::to_string(n) + ".h5";
+    pillar::WorldState s;
+    if (!kept.empty() && std::filesystem::exists(kept)) {
+      pillar::TrajectoryReader in(kept);
+      s = in.state(in.frame_count() - 1);
+      std::fprintf(stderr, "N = %d: the compressed pillar from %s\n", n, kept.c_str());
+    } else {
+      s = bench::plastic_flow_state(packing, p);
+      if (!kept.empty()) {
+        std::filesystem::create_directories(states_dir);
+        const pillar::World w(s);
+        pillar::TrajectoryWriter out(kept, w);
+        out.write_frame(w);
+      }
+    }
     if (!lammps_dir.empty()) bench::write_lammps_data(lammps_dir + "/pillar_" + std::to_string(n) + ".data", s);
     flows.push_back(std::move(s));
     peak_after_setup.push_back(bench::peak_rss_mb());
@@ -92,9 +128,9 @@ int main(int argc, char** argv) {
         flow.set_threads(thread_counts[b]);
         flow.set_sleeping(false);  // the plain step: every grain every step
         flow.advance(200);  // warm-up
-        const auto t0 = std::chrono::steady_clock::now();
+        const double t0 = now_s();
         flow.advance(timed_steps);
-        const double seconds = bench::seconds_since(t0);
+        const double seconds = now_s() - t0;
         Timing& t = timings[a][b];
         t.ns.push_back(1e9 * seconds / (double(timed_steps) * n));
         t.contacts_per_grain = double(flow.contact_count()) / n;

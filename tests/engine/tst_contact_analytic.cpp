@@ -3,6 +3,7 @@
 #include <QtTest>
 
 #include <cmath>
+#include <limits>
 
 #include "pillar/world.h"
 #include "test_scenes.h"
@@ -89,6 +90,37 @@ class TstContactAnalytic : public QObject {
       }
     }
     QVERIFY2(saturated, "the test never reached Coulomb sliding");
+  }
+
+  // model.md §3: u_t is rotated into the current tangent line with its length restored. A
+  // history set at 60 degrees to the tangent (a contact whose normal turned under it) must give
+  // |F_t| = k_t |u|, not the k_t |u| cos 60 of a bare projection, with the sign of u . t; for
+  // both lever arms. The grains move at 1e-9 m/s, so the slip adds ~1e-14 m to |u| = 2e-6 m.
+  void shearHistoryKeepsItsLengthWhenRotated() {
+    for (const pillar::LeverArm lever : {pillar::LeverArm::HalfDistance, pillar::LeverArm::Radius}) {
+      for (const double side : {1.0, -1.0}) {
+        pillar::Params p = scenes::frictionless(2);
+        p.mu_grain = 0.5;
+        p.lever_arm = lever;
+        const double D = p.diameter_large_m, delta = 1e-5, length = 2e-6;
+        pillar::WorldState s = scenes::free_grains(p, {{0.0, 0.0}, {D - delta, 0.0}}).state();
+        // n = (x0 - x1)/r = (-1, 0), t = z x n = (0, -1).
+        const double nx = -1, ny = 0, tx = 0, ty = -1, c = 0.5, sn = std::sqrt(0.75);
+        const double ux = side * length * c * tx + length * sn * nx, uy = side * length * c * ty + length * sn * ny;
+        s.contacts = {{0, 1, ux, uy, std::numeric_limits<double>::quiet_NaN()}};
+        s.vy_m_per_s[1] = 1e-9;  // moving: the sliding path, which rotates u
+        pillar::World w(s);
+        w.remove_bars();  // a state does not keep their removal
+        w.step();
+        const pillar::WorldState after = w.state();
+        const double ft = after.fx_N[0] * tx + after.fy_N[0] * ty;  // F_t on grain 0 along t
+        const double expected = -side * p.k_t_N_per_m() * length;
+        QVERIFY2(std::abs(ft - expected) <= 1e-6 * std::abs(expected),
+                 qPrintable(QString("lever %1, side %2: F_t %3, expected %4")
+                                .arg(int(lever)).arg(side).arg(ft).arg(expected)));
+        QVERIFY(w.contact_count() == 1);
+      }
+    }
   }
 
   // The radius lever arm (LAMMPS's) conserves angular momentum about the contact as well:

@@ -4,6 +4,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include "world_impl.h"
 
@@ -72,10 +75,65 @@ struct SubstrateLanes {
       _mm_storeu_pd(om + i, _mm_add_pd(w, _mm_mul_pd(_mm_mul_pd(dt2, t), _mm_loadu_pd(inv_i + i))));
     }
   }
+
+#if defined(__x86_64__)
+  // run() four grains at a time in AVX lanes, on CPUs that have AVX2 (checked at run time; the
+  // build assumes SSE2 only). The same operations per lane, and no fused multiply-add, so the
+  // same bits as run() and `finish` (tst_determinism compares the two). Why: the root and the
+  // division, computed for every grain, occupy the core's one divider, which serves four
+  // lanes in about the time it serves two.
+  __attribute__((target("avx2"))) void run_wide(double dt, double xi_v, int i0, int i1) const {
+    const __m256d half_dt = _mm256_set1_pd(0.5 * dt), dt2 = _mm256_set1_pd(dt);
+    const __m256d xi_v2 = _mm256_set1_pd(xi_v * xi_v);
+    const __m256d sign = _mm256_set1_pd(-0.0);
+    for (int i = i0; i < i1; i += 4) {
+      __m256d v_x = _mm256_loadu_pd(vx + i), v_y = _mm256_loadu_pd(vy + i);
+      __m256d f_x = _mm256_loadu_pd(fx + i), f_y = _mm256_loadu_pd(fy + i);
+      const __m256d fs = _mm256_loadu_pd(f_static + i);
+      const __m256d v2 = _mm256_add_pd(_mm256_mul_pd(v_x, v_x), _mm256_mul_pd(v_y, v_y));
+      const __m256d f2 = _mm256_add_pd(_mm256_mul_pd(f_x, f_x), _mm256_mul_pd(f_y, f_y));
+      const __m256d sticks = _mm256_and_pd(_mm256_cmp_pd(v2, xi_v2, _CMP_LT_OS),
+                                           _mm256_cmp_pd(f2, _mm256_mul_pd(fs, fs), _CMP_LE_OS));
+      const __m256d moving = _mm256_cmp_pd(v2, xi_v2, _CMP_GE_OS);
+      const __m256d k = _mm256_div_pd(fs, _mm256_sqrt_pd(_mm256_blendv_pd(f2, v2, moving)));
+      const __m256d fx_moved = _mm256_sub_pd(f_x, _mm256_mul_pd(k, _mm256_blendv_pd(f_x, v_x, moving)));
+      const __m256d fy_moved = _mm256_sub_pd(f_y, _mm256_mul_pd(k, _mm256_blendv_pd(f_y, v_y, moving)));
+      f_x = _mm256_andnot_pd(sticks, fx_moved);
+      f_y = _mm256_andnot_pd(sticks, fy_moved);
+      v_x = _mm256_andnot_pd(sticks, v_x);
+      v_y = _mm256_andnot_pd(sticks, v_y);
+      __m256d w = _mm256_loadu_pd(om + i), t = _mm256_loadu_pd(tq + i);
+      const __m256d t_lim = _mm256_loadu_pd(t_max + i), xi_lim = _mm256_loadu_pd(xi_w + i);
+      const __m256d w_abs = _mm256_andnot_pd(sign, w), t_abs = _mm256_andnot_pd(sign, t);
+      const __m256d holds = _mm256_and_pd(_mm256_cmp_pd(w_abs, xi_lim, _CMP_LT_OS),
+                                          _mm256_cmp_pd(t_abs, t_lim, _CMP_LE_OS));
+      const __m256d spinning = _mm256_cmp_pd(w_abs, xi_lim, _CMP_GE_OS);
+      const __m256d against = _mm256_or_pd(t_lim, _mm256_and_pd(sign, _mm256_blendv_pd(t, w, spinning)));
+      t = _mm256_andnot_pd(holds, _mm256_sub_pd(t, against));
+      w = _mm256_andnot_pd(holds, w);
+      _mm256_storeu_pd(fx + i, f_x);
+      _mm256_storeu_pd(fy + i, f_y);
+      _mm256_storeu_pd(tq + i, t);
+      const __m256d im = _mm256_loadu_pd(inv_m + i);
+      _mm256_storeu_pd(vx + i, _mm256_add_pd(v_x, _mm256_mul_pd(_mm256_mul_pd(half_dt, f_x), im)));
+      _mm256_storeu_pd(vy + i, _mm256_add_pd(v_y, _mm256_mul_pd(_mm256_mul_pd(half_dt, f_y), im)));
+      _mm256_storeu_pd(om + i, _mm256_add_pd(w, _mm256_mul_pd(_mm256_mul_pd(dt2, t), _mm256_loadu_pd(inv_i + i))));
+    }
+  }
+#endif
 };
 
 }  // namespace
 #endif
+
+bool cpu_has_avx2() {
+#if defined(__x86_64__)
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+#else
+  return false;
+#endif
+}
 
 void World::Impl::substrate_and_kick() {
   const double dt = params.dt_s, half_dt = 0.5 * dt;
@@ -138,9 +196,17 @@ void World::Impl::substrate_and_kick() {
 #if defined(__SSE2__)
   if (friction) {
     const SubstrateLanes lanes{vx, vy, om, fx, fy, tq, f_static_of, t_max_of, xi_w_of, inv_m, inv_i};
+    const bool wide = wide_simd && cpu_has_avx2();
     for_grain_slices([&](int i0, int i1, int) {
-      const int paired_end = i0 + (i1 - i0) / 2 * 2;
-      lanes.run(dt, xi_v, i0, paired_end);
+      int done = i0;
+#if defined(__x86_64__)
+      if (wide) {
+        done = i0 + (i1 - i0) / 4 * 4;
+        lanes.run_wide(dt, xi_v, i0, done);
+      }
+#endif
+      const int paired_end = done + (i1 - done) / 2 * 2;
+      lanes.run(dt, xi_v, done, paired_end);
       for (int i = paired_end; i < i1; ++i) finish(i);
     });
     return;

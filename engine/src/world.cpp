@@ -226,6 +226,8 @@ bool World::force_sum_blocked() const { return impl_->blocked_step() && impl_->b
 int World::threads() const { return impl_->pool ? impl_->pool->size() : 1; }
 
 void World::set_sleeping(bool on) { impl_->sleeping = on; }
+void World::set_wide_simd(bool on) { impl_->wide_simd = on; }
+bool World::wide_simd() const { return impl_->wide_simd && cpu_has_avx2(); }
 bool World::sleeping() const { return impl_->sleeping; }
 int World::asleep_count() const { return impl_->asleep_count; }
 std::int64_t World::asleep_grain_steps() const { return impl_->asleep_grain_steps; }

@@ -27,8 +27,13 @@ struct BlockedScratch {
   std::vector<double> slice_overlap;
 };
 
+// Whether this CPU has AVX2 (substrate.cpp); the build itself assumes SSE2 only.
+bool cpu_has_avx2();
+
 struct World::Impl {
   Params params;
+  // Four-lane AVX2 loops where the CPU has them (set_wide_simd); the bits are the same.
+  bool wide_simd = true;
   GrainState g;
   PairList pairs;
   // Threads (set_threads). From threaded_min_grains on, the force sum is blocked for every

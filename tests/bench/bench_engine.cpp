@@ -5,6 +5,7 @@
 // peak_mb is the process's peak resident memory after that N (packing generation included).
 // Usage: bench_engine [--n 1000,4000,16000] [--steps 3000] [--packings DIR] [--skin D] [--threads 1,2]
 //                     [--lever radius] [--lammps-data DIR] [--quick-packing-from N] [--clock cpu] [--states DIR]
+//                     [--simd sse2]
 // --quick-packing-from N: from N grains on, time a pillar stopped just above jamming (see
 // bench::cached_packing), for N = 64000 until the full packing protocol is fast enough.
 // --lever radius uses LAMMPS's lever arm (gran/hooke/history); --lammps-data writes the state the
@@ -17,6 +18,7 @@
 // --states DIR: keep each compressed pillar as DIR/flow_<n>.h5 and time from it when it is there,
 // so that two builds are timed on the same state (a change of rounding makes the compression
 // end elsewhere) and the compression runs once.
+// --simd sse2: keep the step to its SSE2 lanes on a CPU with AVX2 (same bits), to measure them.
 // --clock cpu: time by the thread's CPU time instead of the wall clock, so that a host busy with
 // other work (time slices lost to it) does not count; one thread only.
 #include <algorithm>
@@ -43,6 +45,7 @@ int main(int argc, char** argv) {
   int repeat = 1;
   bool cpu_clock = false;
   std::string states_dir;
+  bool wide_simd = true;
   for (int k = 1; k + 1 < argc; k += 2) {
     if (!std::strcmp(argv[k], "--n")) {
       sizes = bench::int_list(argv[k + 1]);
@@ -60,6 +63,8 @@ int main(int argc, char** argv) {
       quick_from = std::atoi(argv[k + 1]);
     } else if (!std::strcmp(argv[k], "--repeat")) {
       repeat = std::max(1, std::atoi(argv[k + 1]));
+    } else if (!std::strcmp(argv[k], "--simd")) {
+      wide_simd = std::strcmp(argv[k + 1], "sse2") != 0;
     } else if (!std::strcmp(argv[k], "--states")) {
       states_dir = argv[k + 1];
     } else if (!std::strcmp(argv[k], "--clock")) {
@@ -127,6 +132,7 @@ int main(int argc, char** argv) {
         pillar::World flow(flows[a]);
         flow.set_threads(thread_counts[b]);
         flow.set_sleeping(false);  // the plain step: every grain every step
+        flow.set_wide_simd(wide_simd);
         flow.advance(200);  // warm-up
         const double t0 = now_s();
         flow.advance(timed_steps);

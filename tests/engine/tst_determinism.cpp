@@ -51,6 +51,40 @@ class TstDeterminism : public QObject {
     }
   }
 
+  // The AVX2 lanes of the substrate stage (four grains at a time, where the CPU has them) give
+  // the bits of the SSE2 lanes and the scalar tail: every grain array equal under memcmp, on
+  // one thread and on two (slices of 150 grains: four-lane groups and a two-lane tail). On a
+  // CPU without AVX2 both runs take the SSE2 path, and the test still checks that the switch
+  // changes nothing.
+  void wideSimdDoesNotChangeResults() {
+    const pillar::Params p = scenes::fast_compression(300);
+    const bool cpu_has_avx2 = pillar::World(p, scenes::pillar_packing(300, 5)).wide_simd();
+    qInfo("AVX2 lanes %s on this CPU", cpu_has_avx2 ? "run" : "are not available");
+    bool switch_obeyed = true;
+    auto run = [&](bool wide, int threads) {
+      pillar::World w(p, scenes::pillar_packing(300, 5));
+      w.set_sleeping(false);  // every grain through the lanes, every step
+      w.set_threads(threads, 0, 128);
+      w.set_wide_simd(wide);
+      switch_obeyed = switch_obeyed && w.wide_simd() == (wide && cpu_has_avx2);
+      w.advance(4000);
+      return w.state();
+    };
+    const pillar::WorldState narrow = run(false, 1);
+    QVERIFY(narrow.contacts.size() > 100);
+    for (int threads : {1, 2}) {
+      const pillar::WorldState wide = run(true, threads);
+      QVERIFY(switch_obeyed);
+      auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
+        return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+      };
+      QVERIFY(same(narrow.x_m, wide.x_m) && same(narrow.y_m, wide.y_m));
+      QVERIFY(same(narrow.vx_m_per_s, wide.vx_m_per_s) && same(narrow.vy_m_per_s, wide.vy_m_per_s));
+      QVERIFY(same(narrow.omega_rad_per_s, wide.omega_rad_per_s));
+      QVERIFY(same(narrow.fx_N, wide.fx_N) && same(narrow.fy_N, wide.fy_N) && same(narrow.torque_N_m, wide.torque_N_m));
+    }
+  }
+
   void differentSeedDifferentTrajectory() {
     const pillar::Params p = scenes::fast_compression(300);
     pillar::World a(p, scenes::pillar_packing(300, 5));

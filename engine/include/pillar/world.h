@@ -94,6 +94,12 @@ class World {
   // beyond the next block, when the plain loop serves every thread count alike).
   bool force_sum_blocked() const;
 
+  // Four-lane AVX2 loops on CPUs that have them (on by default; the build assumes SSE2 only).
+  // The trajectory is the same, bit for bit, either way (tst_determinism); off is for that test
+  // and for benchmarks.
+  void set_wide_simd(bool on);
+  bool wide_simd() const;  // on, and the CPU has AVX2
+
   // Sleeping grains (model.md §5; on by default): a grain stuck to the substrate and touching
   // only stuck grains is skipped until something it touches moves. The trajectory is the same
   // as without it, bit for bit (tst_sleeping, bench_sleep). Edits (set_velocity, external

@@ -16,7 +16,7 @@ namespace {
 // length" means: u becomes |u| t, signed by the side of the tangent line u lies on. So one square
 // root serves the rotation and the Coulomb test (|F_t| = k_t |u|), with no division and no
 // branch on sliding.
-inline double shear_update(double& ux, double& uy, double& us, double vtx, double vty, double nx,
+[[gnu::always_inline]] inline double shear_update(double& ux, double& uy, double& us, double vtx, double vty, double nx,
                            double ny, double dt, double kt, double cap_over_kt) {
   ux += vtx * dt;
   uy += vty * dt;
@@ -35,7 +35,7 @@ inline double shear_update(double& ux, double& uy, double& us, double vtx, doubl
 // a = u . t_d + dt v_rel . t_d and b = u . d with t_d = z x d = r t, and |w| = sqrt(a^2 + b^2) / r.
 // The same model as shear_update, with neither v_t nor 1/r^2: its root waits only for the loads,
 // and the core's one divider has one division less to do per contact.
-inline double shear_update_on_d(double& ux, double& uy, double& us, double v_rel_td, double dx, double dy,
+[[gnu::always_inline]] inline double shear_update_on_d(double& ux, double& uy, double& us, double v_rel_td, double dx, double dy,
                                 double nx, double ny, double inv_r, double dt, double kt,
                                 double cap_over_kt) {
   const double a = (dx * uy - dy * ux) + dt * v_rel_td;
@@ -53,7 +53,7 @@ inline double shear_update_on_d(double& ux, double& uy, double& us, double v_rel
 // re-projecting it would only move |u| by an ulp. Keeping us makes a resting contact repeat its
 // force bit for bit, which is what lets sleeping grains (sleep.cpp) skip it with no difference
 // at all. Only a smaller Coulomb cap (a smaller overlap) can change u.
-inline double shear_at_rest(double& ux, double& uy, double& us, double nx, double ny, double kt,
+[[gnu::always_inline]] inline double shear_at_rest(double& ux, double& uy, double& us, double nx, double ny, double kt,
                             double cap_over_kt) {
   const double capped = std::min(std::abs(us), cap_over_kt);
   if (capped != std::abs(us)) {
@@ -82,7 +82,7 @@ struct ContactLaw {
         vx(w.g.vx.data()), vy(w.g.vy.data()), om(w.g.omega.data()), rad(w.g.radius.data()) {}
 
   template <bool kRadiusLever, bool kDamping>
-  inline bool apply(Pair& c, double& max_overlap, PairForce& out) const {
+  [[gnu::always_inline]] inline bool apply(Pair& c, double& max_overlap, PairForce& out) const {
     const int i = c.i, j = c.j;
     const double dx = x[i] - x[j], dy = y[i] - y[j];
     const double rsum = rad[i] + rad[j];
@@ -137,31 +137,90 @@ struct ContactLaw {
   }
 };
 
-// One thread: the pairs in list order, each force scattered to its two grains at once.
+// Where the forces of a run of pairs go: the sums of grains below own_end, and for grains from
+// own_end on (the next block's, see grain_grain_blocked) a spill of 3 per grain.
+struct ForceSums {
+  double* __restrict fx;
+  double* __restrict fy;
+  double* __restrict tq;
+  int own_end;
+  double* __restrict spill;
+};
+
+// The pairs [k0, k1) in list order, each force scattered to its two grains at once.
 // kSleep: pairs of two sleepers (sleep.cpp) are skipped; the sums of sleepers are then partial,
 // and the substrate stage resets them to the zero force of their sticking. An awake grain's sum
 // is untouched by the skip, so it is the same to the last bit.
 template <bool kRadiusLever, bool kDamping, bool kSleep>
+[[gnu::always_inline]] inline void scatter_pairs(const ContactLaw& law, Pair* pairs, int k0, int k1,
+                                                 const unsigned char* asleep, const ForceSums& out,
+                                                 double& max_overlap) {
+  double* __restrict fx = out.fx;
+  double* __restrict fy = out.fy;
+  double* __restrict tq = out.tq;
+  double largest = max_overlap;  // a local, not a reference the history stores might alias
+  PairForce f;
+  for (int k = k0; k < k1; ++k) {
+    Pair& c = pairs[k];
+    if (kSleep && (asleep[c.i] & asleep[c.j])) continue;
+    if (!law.apply<kRadiusLever, kDamping>(c, largest, f)) continue;
+    fx[c.i] += f.fx;
+    fy[c.i] += f.fy;
+    tq[c.i] -= f.torque_i;
+    if (c.j < out.own_end) {
+      fx[c.j] -= f.fx;
+      fy[c.j] -= f.fy;
+      tq[c.j] -= f.torque_j;
+    } else {
+      double* sj = out.spill + size_t(c.j - out.own_end) * 3;
+      sj[0] -= f.fx;
+      sj[1] -= f.fy;
+      sj[2] -= f.torque_j;
+    }
+  }
+  max_overlap = largest;
+}
+
+// scatter_pairs as the build compiles it (SSE2), and with AVX2 where the CPU has it: the same
+// scalar operations (no fused multiply-add), so the same bits, in fewer instructions (three-
+// operand forms need no register copies). The pair loop is a chain of roots and divisions, and
+// the fewer instructions between them, the further the core looks ahead to the next pair.
+template <bool kRadiusLever, bool kDamping, bool kSleep>
+void scatter_pairs_narrow(const ContactLaw& law, Pair* pairs, int k0, int k1, const unsigned char* asleep,
+                          const ForceSums& out, double& max_overlap) {
+  scatter_pairs<kRadiusLever, kDamping, kSleep>(law, pairs, k0, k1, asleep, out, max_overlap);
+}
+#if defined(__x86_64__)
+template <bool kRadiusLever, bool kDamping, bool kSleep>
+__attribute__((target("avx2"))) void scatter_pairs_wide(const ContactLaw& law, Pair* pairs, int k0, int k1,
+                                                       const unsigned char* asleep, const ForceSums& out,
+                                                       double& max_overlap) {
+  scatter_pairs<kRadiusLever, kDamping, kSleep>(law, pairs, k0, k1, asleep, out, max_overlap);
+}
+#endif
+
+template <bool kRadiusLever, bool kDamping, bool kSleep>
+void scatter_pairs_on_cpu(bool wide, const ContactLaw& law, Pair* pairs, int k0, int k1,
+                          const unsigned char* asleep, const ForceSums& out, double& max_overlap) {
+#if defined(__x86_64__)
+  if (wide) {
+    scatter_pairs_wide<kRadiusLever, kDamping, kSleep>(law, pairs, k0, k1, asleep, out, max_overlap);
+    return;
+  }
+#endif
+  (void)wide;
+  scatter_pairs_narrow<kRadiusLever, kDamping, kSleep>(law, pairs, k0, k1, asleep, out, max_overlap);
+}
+
+// One thread: the whole list in order into the grains' sums.
+template <bool kRadiusLever, bool kDamping, bool kSleep>
 void grain_grain(World::Impl& w) {
   GrainState& g = w.g;
   const ContactLaw law(w);
-  double* __restrict fx = g.fx.data();
-  double* __restrict fy = g.fy.data();
-  double* __restrict tq = g.torque.data();
-  double max_overlap = w.max_overlap;
-  PairForce f;
-  const unsigned char* asleep = w.asleep.data();
-  for (Pair& c : w.pairs.pairs()) {
-    if (kSleep && (asleep[c.i] & asleep[c.j])) continue;
-    if (!law.apply<kRadiusLever, kDamping>(c, max_overlap, f)) continue;
-    fx[c.i] += f.fx;
-    fy[c.i] += f.fy;
-    fx[c.j] -= f.fx;
-    fy[c.j] -= f.fy;
-    tq[c.i] -= f.torque_i;
-    tq[c.j] -= f.torque_j;
-  }
-  w.max_overlap = max_overlap;
+  std::vector<Pair>& pairs = w.pairs.pairs();
+  const ForceSums sums{g.fx.data(), g.fy.data(), g.torque.data(), g.size(), nullptr};
+  scatter_pairs_on_cpu<kRadiusLever, kDamping, kSleep>(w.wide_simd && cpu_has_avx2(), law, pairs.data(), 0,
+                                                        int(pairs.size()), w.asleep.data(), sums, w.max_overlap);
 }
 
 // From threaded_min_grains on, for any thread count (so that the bits do not depend on it):
@@ -186,10 +245,10 @@ bool grain_grain_blocked(World::Impl& w) {
   double* __restrict fy = g.fy.data();
   double* __restrict tq = g.torque.data();
   const unsigned char* asleep = w.asleep.data();
+  const bool wide = w.wide_simd && cpu_has_avx2();
   auto scatter_blocks = [&](int s) {
     const int b0 = int(std::int64_t(blocks) * s / slices), b1 = int(std::int64_t(blocks) * (s + 1) / slices);
     double max_overlap = t.slice_overlap[s];
-    PairForce f;
     for (int b = b0; b < b1; ++b) {
       const int own_end = std::min(n, (b + 1) * block);
       std::fill(fx + b * block, fx + own_end, 0.0);
@@ -197,24 +256,9 @@ bool grain_grain_blocked(World::Impl& w) {
       std::fill(tq + b * block, tq + own_end, 0.0);
       double* spill = t.spill.data() + size_t(b) * size_t(block) * 3;  // for grains of block b+1
       std::fill(spill, spill + size_t(t.spill_end[b] - own_end) * 3, 0.0);
-      for (int k = t.pair_start[b]; k < t.pair_start[b + 1]; ++k) {
-        Pair& c = pairs[k];
-        if (kSleep && (asleep[c.i] & asleep[c.j])) continue;
-        if (!law.apply<kRadiusLever, kDamping>(c, max_overlap, f)) continue;
-        fx[c.i] += f.fx;
-        fy[c.i] += f.fy;
-        tq[c.i] -= f.torque_i;
-        if (c.j < own_end) {
-          fx[c.j] -= f.fx;
-          fy[c.j] -= f.fy;
-          tq[c.j] -= f.torque_j;
-        } else {
-          double* sj = spill + size_t(c.j - own_end) * 3;
-          sj[0] -= f.fx;
-          sj[1] -= f.fy;
-          sj[2] -= f.torque_j;
-        }
-      }
+      const ForceSums sums{fx, fy, tq, own_end, spill};
+      scatter_pairs_on_cpu<kRadiusLever, kDamping, kSleep>(wide, law, pairs.data(), t.pair_start[b],
+                                                            t.pair_start[b + 1], asleep, sums, max_overlap);
     }
     t.slice_overlap[s] = max_overlap;
   };

@@ -23,7 +23,7 @@ double seconds_since(Clock::time_point t0) {
 
 // The kick and drift of grains [i0, i1), each one's squared displacement since the rebuild into
 // disp2: one loop with no control flow, which the compiler vectorizes.
-void kick_drift_range(double dt, double* __restrict x, double* __restrict y, double* __restrict vx,
+[[gnu::always_inline]] inline void kick_drift_range(double dt, double* __restrict x, double* __restrict y, double* __restrict vx,
                       double* __restrict vy, const double* __restrict fx, const double* __restrict fy,
                       const double* __restrict inv_m, const double* __restrict xr,
                       const double* __restrict yr, int i0, int i1, double* __restrict disp2) {
@@ -37,6 +37,17 @@ void kick_drift_range(double dt, double* __restrict x, double* __restrict y, dou
     disp2[i - i0] = dx * dx + dy * dy;
   }
 }
+
+// The same loop vectorized four grains wide, for CPUs with AVX2 (element by element the same
+// operations, no fused multiply-add: the same bits).
+#if defined(__x86_64__)
+__attribute__((target("avx2"))) void kick_drift_range_wide(
+    double dt, double* __restrict x, double* __restrict y, double* __restrict vx, double* __restrict vy,
+    const double* __restrict fx, const double* __restrict fy, const double* __restrict inv_m,
+    const double* __restrict xr, const double* __restrict yr, int i0, int i1, double* __restrict disp2) {
+  kick_drift_range(dt, x, y, vx, vy, fx, fy, inv_m, xr, yr, i0, i1, disp2);
+}
+#endif
 }  // namespace
 
 double World::Impl::kick_and_drift() {
@@ -62,13 +73,19 @@ double World::Impl::kick_and_drift() {
     return disp2_bound;
   }
   double slice_max[64] = {};
+  const bool wide = wide_simd && cpu_has_avx2();
   for_grain_slices([&](int i0, int i1, int slice) {
     constexpr int kChunk = 256;
     double disp2[kChunk];
     double max_disp2 = 0;
     for (int c0 = i0; c0 < i1; c0 += kChunk) {
       const int c1 = std::min(i1, c0 + kChunk);
+#if defined(__x86_64__)
+      if (wide) kick_drift_range_wide(dt, x, y, vx, vy, fx, fy, inv_m, xr, yr, c0, c1, disp2);
+      else kick_drift_range(dt, x, y, vx, vy, fx, fy, inv_m, xr, yr, c0, c1, disp2);
+#else
       kick_drift_range(dt, x, y, vx, vy, fx, fy, inv_m, xr, yr, c0, c1, disp2);
+#endif
       for (int k = 0; k < c1 - c0; ++k) max_disp2 = std::max(max_disp2, disp2[k]);
     }
     slice_max[slice] = max_disp2;

@@ -51,11 +51,11 @@ class TstDeterminism : public QObject {
     }
   }
 
-  // The AVX2 lanes of the substrate stage (four grains at a time, where the CPU has them) give
-  // the bits of the SSE2 lanes and the scalar tail: every grain array equal under memcmp, on
-  // one thread and on two (slices of 150 grains: four-lane groups and a two-lane tail). On a
-  // CPU without AVX2 both runs take the SSE2 path, and the test still checks that the switch
-  // changes nothing.
+  // The AVX2 code where the CPU has it (the substrate stage four grains at a time, the kick and
+  // drift four wide, the pair loop in AVX encoding) gives the bits of the SSE2 build: every
+  // grain array equal under memcmp, on one thread and on two (slices of 150 grains: four-lane
+  // groups and a two-lane tail; the blocked pair loop). On a CPU without AVX2 both runs take the
+  // SSE2 path, and the test still checks that the switch changes nothing.
   void wideSimdDoesNotChangeResults() {
     const pillar::Params p = scenes::fast_compression(300);
     const bool cpu_has_avx2 = pillar::World(p, scenes::pillar_packing(300, 5)).wide_simd();

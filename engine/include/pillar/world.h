@@ -94,7 +94,8 @@ class World {
   // beyond the next block, when the plain loop serves every thread count alike).
   bool force_sum_blocked() const;
 
-  // Four-lane AVX2 loops on CPUs that have them (on by default; the build assumes SSE2 only).
+  // AVX2 code on CPUs that have it (on by default; the build assumes SSE2 only): the substrate
+  // stage four grains at a time, the kick and drift four wide, the pair loop in AVX encoding.
   // The trajectory is the same, bit for bit, either way (tst_determinism); off is for that test
   // and for benchmarks.
   void set_wide_simd(bool on);

@@ -11,33 +11,17 @@ namespace pillar {
 namespace {
 
 // One Cundall-Strack step for a contact; returns F_t along the tangent t = z x n = (-ny, nx).
-// u: elastic shear displacement (in/out), us its signed length along t (in/out); (vtx, vty):
-// tangential slip velocity; (nx, ny): normal. In 2D "remove the normal part of u and restore its
-// length" means: u becomes |u| t, signed by the side of the tangent line u lies on. So one square
-// root serves the rotation and the Coulomb test (|F_t| = k_t |u|), with no division and no
-// branch on sliding.
-[[gnu::always_inline]] inline double shear_update(double& ux, double& uy, double& us, double vtx, double vty, double nx,
-                           double ny, double dt, double kt, double cap_over_kt) {
-  ux += vtx * dt;
-  uy += vty * dt;
-  const double along_t = ny * -ux + nx * uy;  // u . t
-  // Coulomb slip: keep |F_t| = mu_g |F_n|, that is |u| <= mu_g F_n / k_t.
-  const double length = std::min(std::sqrt(ux * ux + uy * uy), cap_over_kt);
-  const double signed_u = along_t > 0.0 ? length : (along_t < 0.0 ? -length : 0.0);
-  ux = -signed_u * ny;
-  uy = signed_u * nx;
-  us = signed_u;
-  return -kt * signed_u;
-}
-
-// The same step for the study's lever arm, written on d = r n, from a = r (w . t) and
-// b = r (w . n) for w = u + v_t dt: v_t is normal to n and has v_t . t = v_rel . t, so
-// a = u . t_d + dt v_rel . t_d and b = u . d with t_d = z x d = r t, and |w| = sqrt(a^2 + b^2) / r.
-// The same model as shear_update, with neither v_t nor 1/r^2: its root waits only for the loads,
-// and the core's one divider has one division less to do per contact.
-[[gnu::always_inline]] inline double shear_update_on_d(double& ux, double& uy, double& us, double v_rel_td, double dx, double dy,
-                                double nx, double ny, double inv_r, double dt, double kt,
-                                double cap_over_kt) {
+// u: elastic shear displacement (in/out), us its signed length along t (in/out). The model: w =
+// u + v_t dt, then u = w rotated into the tangent line with its length kept, then capped at
+// mu_g F_n / k_t. In 2D that is u = +-|w| t, signed by the side of the tangent line w lies on.
+// Written on d = r n (t_d = z x d = r t): v_t is normal to n and v_t . t = v_rel . t, so
+// a = r (w . t) = u . t_d + dt v_rel . t_d and b = r (w . n) = u . d, and |w| = sqrt(a^2 + b^2) / r.
+// So neither v_t nor 1/r^2 is formed: the root waits only for the loads, and the core's one
+// divider has one division per contact less to do. One root serves the rotation and the
+// Coulomb test (|F_t| = k_t |u|), with no branch on sliding.
+[[gnu::always_inline]] inline double shear_update(double& ux, double& uy, double& us, double v_rel_td, double dx,
+                                                double dy, double nx, double ny, double inv_r, double dt,
+                                                double kt, double cap_over_kt) {
   const double a = (dx * uy - dy * ux) + dt * v_rel_td;
   const double b = dx * ux + dy * uy;
   const double length = std::min(std::sqrt(a * a + b * b) * inv_r, cap_over_kt);
@@ -53,8 +37,8 @@ namespace {
 // re-projecting it would only move |u| by an ulp. Keeping us makes a resting contact repeat its
 // force bit for bit, which is what lets sleeping grains (sleep.cpp) skip it with no difference
 // at all. Only a smaller Coulomb cap (a smaller overlap) can change u.
-[[gnu::always_inline]] inline double shear_at_rest(double& ux, double& uy, double& us, double nx, double ny, double kt,
-                            double cap_over_kt) {
+[[gnu::always_inline]] inline double shear_at_rest(double& ux, double& uy, double& us, double nx, double ny,
+                                                 double kt, double cap_over_kt) {
   const double capped = std::min(std::abs(us), cap_over_kt);
   if (capped != std::abs(us)) {
     us = std::copysign(capped, us);
@@ -109,26 +93,14 @@ struct ContactLaw {
     if (at_rest) {  // v_rel = 0, so no damping either
       ft = shear_at_rest(c.ut_x, c.ut_y, c.ut_signed, nx, ny, kt, mu_over_kt * fn);
     } else {
-      if constexpr (kRadiusLever) {
-        // v_rel = v_i - v_j - (l_i w_i + l_j w_j) z x n, with z x n = (-ny, nx).
-        const double spin = li * om[i] + lj * om[j];
-        const double vrx = vx[i] - vx[j] + spin * ny;
-        const double vry = vy[i] - vy[j] - spin * nx;
-        const double vn = vrx * nx + vry * ny;
-        if constexpr (kDamping) fn = std::max(0.0, fn - gamma * vn);
-        const double vtx = vrx - vn * nx, vty = vry - vn * ny;
-        ft = shear_update(c.ut_x, c.ut_y, c.ut_signed, vtx, vty, nx, ny, dt, kt, mu_over_kt * fn);
-      } else {
-        // l_i = l_j = r/2: (r/2)(w_i + w_j) z x n = s t_d with s = (w_i + w_j)/2 and
-        // t_d = z x d = (-dy, dx), so v_rel = dv - s t_d, v_rel . t_d = dv x d - s r^2 and
-        // v_rel . d = dv . d.
-        const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j];
-        const double half_spin = 0.5 * (om[i] + om[j]);
-        if constexpr (kDamping) fn = std::max(0.0, fn - gamma * (dvx * dx + dvy * dy) * inv_r);
-        const double v_rel_td = (dvy * dx - dvx * dy) - half_spin * r2;
-        ft = shear_update_on_d(c.ut_x, c.ut_y, c.ut_signed, v_rel_td, dx, dy, nx, ny, inv_r, dt, kt,
-                               mu_over_kt * fn);
-      }
+      // v_rel = dv - (l_i w_i + l_j w_j) t, so v_rel . d = dv . d and v_rel . t_d =
+      // dv x d - (l_i w_i + l_j w_j) r; for the study's l = r/2 the last term is
+      // (w_i + w_j)/2 r^2, which need not wait for the root.
+      const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j];
+      if constexpr (kDamping) fn = std::max(0.0, fn - gamma * (dvx * dx + dvy * dy) * inv_r);
+      const double spin_r = kRadiusLever ? (li * om[i] + lj * om[j]) * r : 0.5 * (om[i] + om[j]) * r2;
+      const double v_rel_td = (dvy * dx - dvx * dy) - spin_r;
+      ft = shear_update(c.ut_x, c.ut_y, c.ut_signed, v_rel_td, dx, dy, nx, ny, inv_r, dt, kt, mu_over_kt * fn);
     }
     // F on i = F_n n + F_t t, with t = (-ny, nx). Torque on i: (-l_i n) x (F_t t) = -l_i F_t;
     // on j: (l_j n) x (-F_t t) = -l_j F_t. Equal for the study's lever arm.

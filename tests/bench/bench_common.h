@@ -76,6 +76,15 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// The state s with the bar at speed-up S from now on, the bar where it is: the bar's position is
+// computed from the step count and its speed, so its start moves with the speed.
+inline pillar::WorldState at_bar_speedup(pillar::WorldState s, double speedup) {
+  const double travelled_m = s.params.bar_velocity_m_per_s() * s.params.dt_s * double(s.step);
+  s.params.bar_speedup = speedup;
+  s.bar_top_y0_m += s.params.bar_velocity_m_per_s() * s.params.dt_s * double(s.step) - travelled_m;
+  return s;
+}
+
 // The state the engine benchmarks time: the pillar compressed past yield (strain 0.02) with a
 // bar speed-up of 1000, then set to the study's bar speed (S = 1) with the bar where it is.
 // p: the model parameters (N, skin, lever arm); its speed-up is overridden.
@@ -86,11 +95,25 @@ inline pillar::WorldState plastic_flow_state(const pillar::Packing& packing, pil
   world.advance(pillar::RunPlan::steps_for_strain(p, world.height0_m(), 0.02));
   std::fprintf(stderr, "N = %d: compressed to strain %.4f in %.1f s\n", p.n_grains, world.strain(),
                seconds_since(t0));
-  pillar::WorldState s = world.state();
-  s.params.bar_speedup = 1;
-  // The bar position is computed from the step count and speed: keep it where it is.
-  s.bar_top_y0_m = world.bar_top_y_m() + s.params.bar_velocity_m_per_s() * s.params.dt_s * double(s.step);
-  return s;
+  return at_bar_speedup(world.state(), 1);
+}
+
+// Of the grain-grain pairs in touch in s, the fraction whose two grains are both at rest (v = 0
+// and omega = 0): such a contact costs the law far less than a sliding one, so this fraction says
+// how much of a timed window was flow.
+inline double touching_pairs_at_rest(const pillar::WorldState& s) {
+  auto at_rest = [&](int i) {
+    return s.vx_m_per_s[i] == 0.0 && s.vy_m_per_s[i] == 0.0 && s.omega_rad_per_s[i] == 0.0;
+  };
+  long touching = 0, resting = 0;
+  for (const pillar::ContactRecord& c : s.contacts) {
+    const double dx = s.x_m[c.i] - s.x_m[c.j], dy = s.y_m[c.i] - s.y_m[c.j];
+    const double reach = s.radius_m[c.i] + s.radius_m[c.j];
+    if (dx * dx + dy * dy >= reach * reach) continue;
+    ++touching;
+    resting += at_rest(c.i) && at_rest(c.j);
+  }
+  return touching ? double(resting) / double(touching) : 0.0;
 }
 
 }  // namespace bench

@@ -1,11 +1,16 @@
 // bench_engine: cost of the plain engine step (one thread, no sleeping) in plastic flow.
 // For each N it loads or generates the pillar, compresses it past yield (strain 0.02) with a
-// bar speed-up of 1000, then times steps at the study's dt and v_c. Prints CSV:
+// bar speed-up of 1000, then times steps at the study's dt with the bar still at S = 1000, so
+// that every size is in plastic flow while it is timed. Prints CSV:
 //   n,ns_per_grain_step,contacts_per_grain,peak_mb
 // peak_mb is the process's peak resident memory after that N (packing generation included).
 // Usage: bench_engine [--n 1000,4000,16000] [--steps 3000] [--packings DIR] [--skin D] [--threads 1,2]
 //                     [--lever radius] [--lammps-data DIR] [--quick-packing-from N] [--clock cpu] [--states DIR]
-//                     [--simd sse2]
+//                     [--simd sse2] [--timed-speedup S]
+// --timed-speedup S: the bar's speed-up while timing (default 1000, the compression's). At the
+// study's v_c (S = 1) the small pillars stop: the bar at v_c falls behind the grains' relaxation,
+// and at N = 1000 every contact is at rest in the timed window, which is cheap, while the tall
+// ones still flow. stderr reports the fraction of touching pairs at rest after the window.
 // --quick-packing-from N: from N grains on, time a pillar stopped just above jamming (see
 // bench::cached_packing), for N = 64000 until the full packing protocol is fast enough.
 // --lever radius uses LAMMPS's lever arm (gran/hooke/history); --lammps-data writes the state the
@@ -46,6 +51,7 @@ int main(int argc, char** argv) {
   bool cpu_clock = false;
   std::string states_dir;
   bool wide_simd = true;
+  double timed_speedup = 1000;
   for (int k = 1; k + 1 < argc; k += 2) {
     if (!std::strcmp(argv[k], "--n")) {
       sizes = bench::int_list(argv[k + 1]);
@@ -65,6 +71,8 @@ int main(int argc, char** argv) {
       repeat = std::max(1, std::atoi(argv[k + 1]));
     } else if (!std::strcmp(argv[k], "--simd")) {
       wide_simd = std::strcmp(argv[k + 1], "sse2") != 0;
+    } else if (!std::strcmp(argv[k], "--timed-speedup")) {
+      timed_speedup = std::atof(argv[k + 1]);
     } else if (!std::strcmp(argv[k], "--states")) {
       states_dir = argv[k + 1];
     } else if (!std::strcmp(argv[k], "--clock")) {
@@ -115,7 +123,7 @@ int main(int argc, char** argv) {
       }
     }
     if (!lammps_dir.empty()) bench::write_lammps_data(lammps_dir + "/pillar_" + std::to_string(n) + ".data", s);
-    flows.push_back(std::move(s));
+    flows.push_back(bench::at_bar_speedup(std::move(s), timed_speedup));
     peak_after_setup.push_back(bench::peak_rss_mb());
   }
   struct Timing {
@@ -150,6 +158,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "N = %d, %d thread(s), stages (ns/grain-step): contacts %.2f, kick+drift %.2f, substrate+kick %.2f, neighbours %.2f (%ld rebuilds), %.2f listed pairs per grain\n",
                      n, flow.threads(), pr.contacts_s * per, pr.integrate_s * per, pr.substrate_s * per, pr.neighbour_s * per,
                      pr.rebuilds, double(flow.pair_list_size()) / n);
+        std::fprintf(stderr, "N = %d: bar at S = %g, after the timed steps %.3f of the touching pairs are at rest\n", n,
+                     timed_speedup, bench::touching_pairs_at_rest(flow.state()));
         // The accuracy cost of threads: none, if the positions equal the first count's bit for bit.
         if (x_reference.empty()) x_reference = flow.x();
         for (int i = 0; i < n; ++i) t.max_dx_D = std::max(t.max_dx_D, std::abs(flow.x()[i] - x_reference[i]));

@@ -5,6 +5,10 @@
 //   shuffled       the same state with the grains in random order: what spatial sorting buys
 //   skin=<s>       another Verlet skin (in D): rebuilds against list length
 //   blocked        the blocked force sum (the threaded path) on one thread, at any N
+//   bands<h>       the grains in bands of h rows (one D each), each band column by column
+//                  (columns one D wide, up one column and down the next, and the bands left to
+//                  right and back in turn): a grain's neighbours are within about 2 h places of
+//                  it, not a row of the pillar (about sqrt(N/2) places) as in the rows
 //   tiled<K>       K copies of the state side by side, 5 D apart (K N grains, copy after
 //                  copy; --tiles, default 16): the same physics in K times the memory. Against
 //                  the real K N pillar it separates what cache size costs from what the bigger
@@ -14,6 +18,7 @@
 // (tst_determinism). Rounds visit every variant in turn, and a row gives the fastest round.
 // Prints CSV: n,variant,ns_per_grain_step,ratio_to_built,listed_pairs_per_grain,rebuilds
 // Usage: bench_layout [--n 1000,16000] [--steps 3000] [--repeat 5] [--packings DIR] [--tiles 16,64]
+//                     [--bands 4,8] [--timed-speedup S]
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -108,24 +113,48 @@ struct Variant {
 
 }  // namespace
 
+// The order of bands of `rows` rows (y in D), each band column by column with serpentine turns.
+std::vector<int> band_order(const pillar::WorldState& s, int rows) {
+  const int n = int(s.x_m.size());
+  const double d = s.params.diameter_large_m;
+  auto band = [&](int i) { return long(std::floor(s.y_m[i] / d / rows)); };
+  auto column = [&](int i) {
+    const long c = long(std::floor(s.x_m[i] / d));
+    return band(i) % 2 == 0 ? c : -c;
+  };
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    if (band(a) != band(b)) return band(a) < band(b);
+    if (column(a) != column(b)) return column(a) < column(b);
+    return (column(a) % 2 == 0) ? s.y_m[a] < s.y_m[b] : s.y_m[a] > s.y_m[b];
+  });
+  return order;
+}
+
 int main(int argc, char** argv) {
   std::vector<int> sizes{1000, 16000};
   long timed_steps = 3000;
   int repeat = 5;
   std::string dir = "bench-packings";
   std::vector<int> tiles{16};
+  std::vector<int> bands{4, 8};
+  double timed_speedup = 1000;
   for (int k = 1; k + 1 < argc; k += 2) {
     if (!std::strcmp(argv[k], "--n")) sizes = bench::int_list(argv[k + 1]);
     else if (!std::strcmp(argv[k], "--steps")) timed_steps = std::atol(argv[k + 1]);
     else if (!std::strcmp(argv[k], "--repeat")) repeat = std::max(1, std::atoi(argv[k + 1]));
     else if (!std::strcmp(argv[k], "--packings")) dir = argv[k + 1];
     else if (!std::strcmp(argv[k], "--tiles")) tiles = bench::int_list(argv[k + 1]);
+    else if (!std::strcmp(argv[k], "--bands")) bands = bench::int_list(argv[k + 1]);
+    else if (!std::strcmp(argv[k], "--timed-speedup")) timed_speedup = std::atof(argv[k + 1]);
   }
   std::printf("n,variant,ns_per_grain_step,ratio_to_built,listed_pairs_per_grain,rebuilds\n");
   for (int n : sizes) {
     pillar::Params p;
     p.n_grains = n;
-    const pillar::WorldState built = bench::plastic_flow_state(bench::cached_packing(n, 1, dir), p);
+    const pillar::WorldState built =
+        bench::at_bar_speedup(bench::plastic_flow_state(bench::cached_packing(n, 1, dir), p), timed_speedup);
     std::vector<Variant> variants;
     variants.push_back({"built", built});
     std::vector<int> order(n);
@@ -138,6 +167,7 @@ int main(int argc, char** argv) {
       variants.push_back(v);
     }
     variants.push_back({"blocked", built, true});
+    for (int rows : bands) variants.push_back({"bands" + std::to_string(rows), renumbered(built, band_order(built, rows))});
     for (int copies : tiles)
       if (copies > 1) variants.push_back({"tiled" + std::to_string(copies), tiled(built, copies, 5 * p.diameter_large_m)});
     std::vector<std::vector<double>> ns(variants.size());

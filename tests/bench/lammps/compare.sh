@@ -11,7 +11,7 @@ command -v lmp > /dev/null || { echo "needs LAMMPS: apt-get install lammps" >&2;
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 # PillarLab with LAMMPS's lever arm; it also writes the states it times from.
-"$build/tests/bench/bench_engine" --n "$sizes" --steps "$steps" --lever radius --lammps-data "$work" \
+"$build/tests/bench/bench_engine" --n "$sizes" --steps "$steps" --lever radius --lammps-data "$work" --timed-speedup 1 \
   --packings "${PACKINGS:-bench-packings}" > "$work/pillarlab.csv"
 echo "n,pillarlab_ns_per_grain_step,lammps_ns_per_particle_step,lammps_over_pillarlab"
 tail -n +2 "$work/pillarlab.csv" | while IFS=, read -r n ns _rest; do

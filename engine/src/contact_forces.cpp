@@ -211,7 +211,7 @@ bool grain_grain_blocked(World::Impl& w) {
   const int blocks = (n + block - 1) / block;
   if (!w.blocked_order()) return false;
   t.spill.resize(size_t(blocks) * size_t(block) * 3);
-  const int slices = std::min(w.pool ? w.pool->size() : 1, blocks);
+  const int slices = w.threaded_step() ? std::min(w.pool->size(), blocks) : 1;
   t.slice_overlap.assign(size_t(slices), w.max_overlap);
   double* __restrict fx = g.fx.data();
   double* __restrict fy = g.fy.data();

@@ -55,8 +55,14 @@ struct World::Impl {
   // rebuild): blocked_step(), and no pair reaches beyond the next block.
   bool blocked_order();
   // Threads need two blocks at least: with one, only the per-grain stages would split, and at
-  // that size waking the workers costs more than it saves (measured at N = 4000).
-  bool threaded_step() const { return blocked_step() && g.size() > force_block && pool && pool->size() > 1; }
+  // that size waking the workers costs more than it saves (measured at N = 4000). Nor do they
+  // serve a step whose awake grains are fewer than threaded_min_grains: the N = 1000 pillar
+  // mostly asleep steps in a few microseconds, and two threads made it slower (session 7). The
+  // blocks, and so the bits, are the same either way.
+  bool threaded_step() const {
+    return blocked_step() && g.size() > force_block && pool && pool->size() > 1 &&
+           g.size() - asleep_count >= threaded_min_grains;
+  }
   // f(begin, end) over slices of the grains, one per thread when the step is threaded.
   template <class F>
   void for_grain_slices(F f) {

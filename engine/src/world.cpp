@@ -56,7 +56,6 @@ void World::Impl::init_from(const WorldState& s) {
   if (n != params.n_grains) throw ParamError("state has " + std::to_string(n) + " grains, N = " +
                                               std::to_string(params.n_grains));
   g.resize(n);
-  force_block = default_force_block(n);
   g.x = s.x_m;
   g.y = s.y_m;
   g.vx = s.vx_m_per_s;
@@ -216,7 +215,7 @@ const std::vector<double>& World::radius() const { return impl_->g.radius; }
 
 void World::set_threads(int threads, int min_grains, int block_grains) {
   impl_->threaded_min_grains = min_grains;
-  impl_->force_block = block_grains > 0 ? std::max(16, block_grains) : Impl::default_force_block(size());
+  impl_->force_block = std::max(16, block_grains);
   impl_->blocks_valid = false;
   if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
   impl_->pool = &shared_pool(std::clamp(threads, 1, 64));

@@ -38,27 +38,20 @@ struct World::Impl {
   PairList pairs;
   // Threads (set_threads). From threaded_min_grains on, the force sum is blocked for every
   // thread count, so that the bits do not depend on it; below, the step is one plain loop.
-  int threaded_min_grains = kThreadedMinGrains;
-  int force_block = 4096;  // grains per block of the force sum (fixed: part of the result); by N, see
-                           // default_force_block, unless set_threads names a size
+  int threaded_min_grains = 4000;
+  int force_block = 4096;  // grains per block of the force sum (fixed: part of the result)
   ThreadPool* pool = nullptr;
   bool blocks_valid = false;
   BlockedScratch blocked;
   bool blocked_step() const { return g.size() >= threaded_min_grains; }
-  // The force sum's blocks, by N alone (so a seed is one trajectory on any machine). Blocks of
-  // 512 from N = 1000 give the study's N = 1000 pillar two threads: in its loaded flow at v_c
-  // that is 1.7x faster on two cores, and one thread loses nothing to the blocks (session 7,
-  // within 1-4 %). From 8192 grains on, blocks of 4096, as measured at N = 4000-64000.
-  static constexpr int kThreadedMinGrains = 1000;
-  static int default_force_block(int n) { return n >= 8192 ? 4096 : 512; }
   // Whether this step's force sum runs in blocks (also readying the block ranges after a
   // rebuild): blocked_step(), and no pair reaches beyond the next block.
   bool blocked_order();
   // Threads need two blocks at least: with one, only the per-grain stages would split, and at
   // that size waking the workers costs more than it saves (measured at N = 4000). Nor do they
-  // serve a step whose awake grains are fewer than threaded_min_grains: the N = 1000 pillar
-  // mostly asleep steps in a few microseconds, and two threads made it slower (session 7). The
-  // blocks, and so the bits, are the same either way.
+  // serve a step whose awake grains are fewer than threaded_min_grains: a mostly sleeping
+  // pillar steps in microseconds, and waking a worker costs more (session 7, N = 1000 in blocks
+  // of 512). The blocks, and so the bits, are the same either way.
   bool threaded_step() const {
     return blocked_step() && g.size() > force_block && pool && pool->size() > 1 &&
            g.size() - asleep_count >= threaded_min_grains;

@@ -51,33 +51,6 @@ class TstDeterminism : public QObject {
     }
   }
 
-  // With the engine's own defaults the study's N = 1000 pillar runs its force sum in blocks (of
-  // 512 grains), with or without a set_threads call, and so can use two threads; one and two
-  // threads give the same bits. A smaller pillar stays on the plain loop.
-  void defaultsBlockTheStudysPillar() {
-    const pillar::Params p = scenes::fast_compression(1000, 2000);
-    std::vector<pillar::WorldState> ends;
-    for (int threads : {0, 1, 2}) {  // 0: no set_threads call at all
-      pillar::World w(p, scenes::pillar_packing(1000, 2));
-      if (threads > 0) w.set_threads(threads);
-      w.advance(3000);
-      QVERIFY(w.force_sum_blocked());
-      QCOMPARE(w.threads(), std::max(threads, 1));
-      ends.push_back(w.state());
-    }
-    qInfo("%zu contacts with history", ends[0].contacts.size());
-    QVERIFY(ends[0].contacts.size() > 500);
-    for (size_t k = 1; k < ends.size(); ++k) {
-      QVERIFY(std::memcmp(ends[0].x_m.data(), ends[k].x_m.data(), 1000 * sizeof(double)) == 0);
-      QVERIFY(std::memcmp(ends[0].fx_N.data(), ends[k].fx_N.data(), 1000 * sizeof(double)) == 0);
-      QVERIFY(std::memcmp(ends[0].torque_N_m.data(), ends[k].torque_N_m.data(), 1000 * sizeof(double)) == 0);
-    }
-    pillar::World small(scenes::fast_compression(300), scenes::pillar_packing(300, 5));
-    small.set_threads(2);
-    small.advance(10);
-    QVERIFY(!small.force_sum_blocked());
-  }
-
   // The AVX2 code where the CPU has it (the substrate stage four grains at a time, the kick and
   // drift four wide, the pair loop in AVX encoding) gives the bits of the SSE2 build: every
   // grain array equal under memcmp, on one thread and on two (slices of 150 grains: four-lane

@@ -86,10 +86,9 @@ class World {
 
   // Threads for the step (0 = all cores, at most 64). The trajectory is the same, bit for bit,
   // for every count. From min_grains on the force sum runs in blocks of block_grains grains
-  // (fixed, so part of the result; 0: by N, 512 below 8192 grains and 4096 from there on, the
-  // default also without this call); below, the step stays one plain loop on one thread (a
-  // second core costs more than it saves there). Threads need two blocks. Tests lower both.
-  void set_threads(int threads, int min_grains = 1000, int block_grains = 0);
+  // (fixed, so part of the result); below, the step stays one plain loop on one thread (a second
+  // core costs more than it saves there). Tests lower both.
+  void set_threads(int threads, int min_grains = 4000, int block_grains = 4096);
   int threads() const;
   // Whether the last force sum ran in blocks (false below min_grains, or if some pair reached
   // beyond the next block, when the plain loop serves every thread count alike).

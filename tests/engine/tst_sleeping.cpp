@@ -143,15 +143,19 @@ class TstSleeping : public QObject {
     QVERIFY(other_skin.profile().rebuilds != whole.profile().rebuilds);
     QVERIFY(same_bits(other_skin.x(), whole.x()) && same_bits(other_skin.vx(), whole.vx()));
 
-    // Threads: from the saved state, in which grains sleep, 1 and 2 threads on 3 blocks.
+    // Threads: from the saved state, in which grains sleep, 1 and 2 threads on 3 blocks; and 2
+    // threads that serve only steps with at least 200 of the 300 grains awake, so that the step
+    // switches between one and two threads as grains fall asleep and wake.
     std::vector<pillar::WorldState> ends;
-    for (int threads : {1, 2}) {
+    for (auto [threads, min_grains] : {std::pair{1, 0}, std::pair{2, 0}, std::pair{2, 200}}) {
       pillar::World threaded(first.state());
-      threaded.set_threads(threads, 0, 128);
+      threaded.set_threads(threads, min_grains, 128);
       QVERIFY(advance_counting(threaded, 3000) > 100);
+      QVERIFY(threaded.force_sum_blocked());
       ends.push_back(threaded.state());
     }
     QVERIFY(same_state(ends[0], ends[1]));
+    QVERIFY(same_state(ends[0], ends[2]));
   }
 };
 

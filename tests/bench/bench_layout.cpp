@@ -1,6 +1,7 @@
 // bench_layout: what each data-layout and neighbour-list choice of the step is worth, as a
 // ratio against the step as built, measured in one run. The state is bench_engine's (plastic
-// flow at the study's dt and v_c, one thread, no sleeping). Variants:
+// flow at the study's dt with the bar at S = 1000, or --timed-speedup; one thread, no
+// sleeping). Variants:
 //   built          grains in the packing's serpentine rows (spatial order), skin 0.1 D
 //   shuffled       the same state with the grains in random order: what spatial sorting buys
 //   skin=<s>       another Verlet skin (in D): rebuilds against list length

@@ -50,8 +50,8 @@ struct World::Impl {
   // Threads need two blocks at least: with one, only the per-grain stages would split, and at
   // that size waking the workers costs more than it saves (measured at N = 4000). Nor do they
   // serve a step whose awake grains are fewer than threaded_min_grains: a mostly sleeping
-  // pillar steps in microseconds, and waking a worker costs more (session 7, N = 1000 in blocks
-  // of 512). The blocks, and so the bits, are the same either way.
+  // pillar steps in microseconds, and waking a worker costs more than it saves. The blocks,
+  // and so the bits, are the same either way.
   bool threaded_step() const {
     return blocked_step() && g.size() > force_block && pool && pool->size() > 1 &&
            g.size() - asleep_count >= threaded_min_grains;

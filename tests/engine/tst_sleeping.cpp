@@ -144,10 +144,11 @@ class TstSleeping : public QObject {
     QVERIFY(same_bits(other_skin.x(), whole.x()) && same_bits(other_skin.vx(), whole.vx()));
 
     // Threads: from the saved state, in which grains sleep, 1 and 2 threads on 3 blocks; and 2
-    // threads that serve only steps with at least 200 of the 300 grains awake, so that the step
-    // switches between one and two threads as grains fall asleep and wake.
+    // threads that serve only steps with at least 100 of the 300 grains awake. Here 88 to 104
+    // are awake, so the run switches between one and two threads (about 1800 of its 3000 steps
+    // threaded, counted when this was written).
     std::vector<pillar::WorldState> ends;
-    for (auto [threads, min_grains] : {std::pair{1, 0}, std::pair{2, 0}, std::pair{2, 200}}) {
+    for (auto [threads, min_grains] : {std::pair{1, 0}, std::pair{2, 0}, std::pair{2, 100}}) {
       pillar::World threaded(first.state());
       threaded.set_threads(threads, min_grains, 128);
       QVERIFY(advance_counting(threaded, 3000) > 100);

@@ -120,7 +120,15 @@ int drive(pillar::World& world, pillar::TrajectoryWriter& out, StressTable& tabl
     std::cerr << "done: " << strain_text(world.strain()) << ", " << out.frame_count()
               << " frames in '" << out.path() << "', table '" << table.path() << "'; "
               << steps << " steps, " << (steps > 0 ? 1e9 * total / (steps * world.size()) : 0)
-              << " ns per grain-step\n";
+              << " ns per grain-step";
+    // The World's counters start when it is made, just before drive() (run and resume alike).
+    const double made_steps = std::max(1.0, steps);
+    std::cerr << "; grains asleep " << 100.0 * double(world.asleep_grain_steps()) / (made_steps * world.size())
+              << " % of the time";
+    if (world.threads() > 1)
+      std::cerr << ", " << 100.0 * double(world.pooled_step_count()) / made_steps << " % of steps on "
+                << world.threads() << " threads (the rest on one, by the clock)";
+    std::cerr << "\n";
   }
   return 0;
 }

@@ -22,6 +22,37 @@ bool save_svg(QCustomPlot& plot, const QString& file, int width, int height) {
 }
 
 
+namespace {
+
+// A tick label: plain digits from 0.001 to 9999, else m·10^k with a superscript exponent.
+QString tick_label(double v) {
+  if (v >= 1e-3 && v < 1e4) return QString::number(v, 'g', 6);
+  const int k = int(std::floor(std::log10(v) + 1e-9));
+  const double m = v / std::pow(10.0, k);
+  static const QString digits[] = {"⁰", "¹", "²", "³", "⁴", "⁵", "⁶", "⁷", "⁸", "⁹"};
+  QString exponent = k < 0 ? "⁻" : "";
+  for (QChar c : QString::number(std::abs(k))) exponent += digits[c.digitValue()];
+  return (std::abs(m - 1) < 1e-9 ? QString() : QString::number(m, 'g', 3) + "·") + "10" + exponent;
+}
+
+// A log axis over less than three decades gets ticks at 1, 2 and 5 times each power of ten:
+// QCustomPlot's log ticker labels only some of them there (0.1 to 0.4 on a range from 0.013,
+// none below 0.1).
+void label_short_log_axis(QCPAxis* axis) {
+  const QCPRange r = axis->range();
+  if (r.lower <= 0 || std::log10(r.upper / r.lower) >= 3) return;
+  QSharedPointer<QCPAxisTickerText> ticker(new QCPAxisTickerText);
+  for (int k = int(std::floor(std::log10(r.lower))); k <= int(std::ceil(std::log10(r.upper))); ++k)
+    for (double m : {1.0, 2.0, 5.0}) {
+      const double v = m * std::pow(10.0, k);
+      if (v >= r.lower && v <= r.upper) ticker->addTick(v, tick_label(v));
+    }
+  ticker->setSubTickCount(0);
+  axis->setTicker(ticker);
+}
+
+}  // namespace
+
 QColor palette(int k) {
   static const QColor colours[] = {QColor(0, 114, 178), QColor(213, 94, 0), QColor(0, 158, 115),
                                    QColor(204, 121, 167), QColor(230, 159, 0), QColor(86, 180, 233),
@@ -90,12 +121,15 @@ bool save_plot(const PlotSpec& spec, const QString& base, QString* error) {
   plot.legend->setVisible(legend);
   if (spec.equal_aspect)  // outlines run along the sides: keep the legend out of their way
     plot.axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignBottom | Qt::AlignHCenter);
+  else
+    plot.axisRect()->insetLayout()->setInsetAlignment(0, spec.legend_corner);
   plot.legend->setFont(QFont("DejaVu Sans", 10));
   plot.rescaleAxes();
   for (QCPAxis* axis : {plot.xAxis, plot.yAxis}) {  // a little air around the data
     const QCPRange r = axis->range();
     if (axis->scaleType() == QCPAxis::stLogarithmic) axis->setRange(r.lower / 1.5, r.upper * 1.5);
     else axis->setRange(r.lower - 0.04 * r.size(), r.upper + 0.04 * r.size());
+    if (axis->scaleType() == QCPAxis::stLogarithmic) label_short_log_axis(axis);
   }
   if (spec.equal_aspect) {
     plot.replot();  // lays the axis rect out at the final size first

@@ -31,6 +31,7 @@ struct PlotSpec {
   QString title, x_label, y_label;
   bool log_x, log_y;
   bool equal_aspect = false;  // same scale on both axes (pillar boundaries)
+  Qt::Alignment legend_corner = Qt::AlignTop | Qt::AlignRight;  // where the data leave room
   std::vector<Series> series;
   QStringList notes;          // lines of text in the upper left corner
 };

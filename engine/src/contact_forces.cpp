@@ -195,7 +195,7 @@ void grain_grain(World::Impl& w) {
                                                         int(pairs.size()), w.asleep.data(), sums, w.max_overlap);
 }
 
-// From threaded_min_grains on, for any thread count (so that the bits do not depend on it):
+// From blocked_min_grains on, for any thread count (so that the bits do not depend on it):
 // grains are cut into blocks of `force_block` (fixed, not per thread), and the pairs of a block
 // are those whose i lies in it (a contiguous range, the list being sorted by i). Each block
 // scatters its pairs in list order into its own grains, and into a spill buffer for grains of
@@ -246,6 +246,7 @@ bool grain_grain_blocked(World::Impl& w) {
     }
   };
   if (slices > 1) {
+    ++w.pooled_steps;
     w.pool->run([&](int s) { if (s < slices) scatter_blocks(s); });
     w.pool->run([&](int s) { if (s < slices) add_spills(s); });
   } else {

@@ -213,9 +213,10 @@ const std::vector<double>& World::fx() const { return impl_->g.fx; }
 const std::vector<double>& World::fy() const { return impl_->g.fy; }
 const std::vector<double>& World::radius() const { return impl_->g.radius; }
 
-void World::set_threads(int threads, int min_grains, int block_grains) {
-  impl_->threaded_min_grains = min_grains;
+void World::set_threads(int threads, int min_grains, int block_grains, int min_awake) {
+  impl_->blocked_min_grains = min_grains;
   impl_->force_block = std::max(16, block_grains);
+  impl_->threaded_min_awake = min_awake;
   impl_->blocks_valid = false;
   if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
   impl_->pool = &shared_pool(std::clamp(threads, 1, 64));
@@ -224,6 +225,11 @@ void World::set_threads(int threads, int min_grains, int block_grains) {
 bool World::force_sum_blocked() const { return impl_->blocked_step() && impl_->blocked.reach_ok; }
 
 int World::threads() const { return impl_->pool ? impl_->pool->size() : 1; }
+void World::set_adaptive_threads(bool on) {
+  impl_->adaptive_threads = on;
+  impl_->pool_allowed = true;
+}
+std::int64_t World::pooled_step_count() const { return impl_->pooled_steps; }
 
 void World::set_sleeping(bool on) { impl_->sleeping = on; }
 void World::set_wide_simd(bool on) { impl_->wide_simd = on; }

@@ -5,6 +5,7 @@
 #include "grain_state.h"
 #include "incidence.h"
 #include "pair_list.h"
+#include "thread_choice.h"
 #include "thread_pool.h"
 #include "pillar/params.h"
 #include "pillar/world.h"
@@ -36,26 +37,37 @@ struct World::Impl {
   bool wide_simd = true;
   GrainState g;
   PairList pairs;
-  // Threads (set_threads). From threaded_min_grains on, the force sum is blocked for every
+  // Threads (set_threads). From blocked_min_grains on, the force sum is blocked for every
   // thread count, so that the bits do not depend on it; below, the step is one plain loop.
-  int threaded_min_grains = 4000;
-  int force_block = 4096;  // grains per block of the force sum (fixed: part of the result)
+  int blocked_min_grains = 1000;
+  int force_block = 512;  // grains per block of the force sum (fixed: part of the result)
+  int threaded_min_awake = 512;
   ThreadPool* pool = nullptr;
   bool blocks_valid = false;
   BlockedScratch blocked;
-  bool blocked_step() const { return g.size() >= threaded_min_grains; }
+  bool blocked_step() const { return g.size() >= blocked_min_grains; }
   // Whether this step's force sum runs in blocks (also readying the block ranges after a
   // rebuild): blocked_step(), and no pair reaches beyond the next block.
   bool blocked_order();
-  // Threads need two blocks at least: with one, only the per-grain stages would split, and at
-  // that size waking the workers costs more than it saves (measured at N = 4000). Nor do they
-  // serve a step whose awake grains are fewer than threaded_min_grains: a mostly sleeping
-  // pillar steps in microseconds, and waking a worker costs more than it saves. The blocks,
-  // and so the bits, are the same either way.
+  // Threads need two blocks at least: with one, only the per-grain stages would split. Nor do
+  // they serve a step whose awake grains are fewer than threaded_min_awake: a mostly sleeping
+  // pillar steps in microseconds, and waking a worker costs more than it saves. Nor a chunk of
+  // steps that the thread choice gives to one thread (pool_allowed). The blocks, and so the
+  // bits, are the same either way.
   bool threaded_step() const {
-    return blocked_step() && g.size() > force_block && pool && pool->size() > 1 &&
-           g.size() - asleep_count >= threaded_min_grains;
+    return blocked_step() && g.size() > force_block && pool && pool->size() > 1 && pool_allowed &&
+           g.size() - asleep_count >= threaded_min_awake;
   }
+  // Chunks of steps on the pool or on one thread, by the clock (thread_choice.h); off, the pool
+  // serves every step it can (benchmarks of a fixed thread count).
+  bool adaptive_threads = true;
+  bool pool_allowed = true;
+  ThreadChoice thread_choice;
+  std::int64_t pooled_steps = 0;  // steps whose force sum ran on more than one thread
+  struct ChunkClock {
+    std::int64_t steps_done = 0, pooled_at_start = 0;
+    double seconds = 0;
+  } chunk;  // the chunk of steps World::advance is timing
   // f(begin, end) over slices of the grains, one per thread when the step is threaded.
   template <class F>
   void for_grain_slices(F f) {

@@ -148,9 +148,39 @@ void World::step() {
 }
 
 void World::advance(std::int64_t n) {
-  for (std::int64_t k = 0; k < n; ++k) {
-    step();
-    if (watchdog_interval > 0 && impl_->step % watchdog_interval == 0) check_health();
+  Impl& w = *impl_;
+  auto run = [&](std::int64_t steps) {
+    for (std::int64_t k = 0; k < steps; ++k) {
+      step();
+      if (watchdog_interval > 0 && w.step % watchdog_interval == 0) check_health();
+    }
+  };
+  const bool choice_matters = w.adaptive_threads && w.pool && w.pool->size() > 1 && w.blocked_step() &&
+                              w.g.size() > w.force_block;
+  if (!choice_matters) {
+    w.pool_allowed = true;
+    run(n);
+    return;
+  }
+  // Chunks of ThreadChoice::kChunkSteps, which may span several calls (the GUI and the CLI
+  // advance a few hundred or thousand steps at a time); only time inside advance counts.
+  while (n > 0) {
+    if (w.chunk.steps_done == 0) {
+      w.pool_allowed = w.thread_choice.pool_next();
+      w.chunk.pooled_at_start = w.pooled_steps;
+    }
+    const std::int64_t k = std::min(n, ThreadChoice::kChunkSteps - w.chunk.steps_done);
+    const auto t0 = std::chrono::steady_clock::now();
+    run(k);
+    w.chunk.seconds += seconds_since(t0);
+    w.chunk.steps_done += k;
+    n -= k;
+    if (w.chunk.steps_done == ThreadChoice::kChunkSteps) {
+      // Counted by what the steps did: sleepers can keep an allowed pool idle.
+      const bool pooled = 2 * (w.pooled_steps - w.chunk.pooled_at_start) > ThreadChoice::kChunkSteps;
+      w.thread_choice.record(pooled, w.chunk.seconds / double(ThreadChoice::kChunkSteps));
+      w.chunk = {};
+    }
   }
 }
 

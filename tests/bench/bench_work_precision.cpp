@@ -17,6 +17,8 @@
 // fastest settings within the noise floor (every statistic within its floor) and within 2 %.
 // Usage: bench_work_precision [--strain 0.2] [--replicas 3] [--dt 1e-5,2e-5,...] [--speedup 1,10,100,1000]
 //                             [--n 1000] [--packings DIR] [--out work_precision] [--threads 0] [--jobs 1]
+// --replot FILE.csv: no runs; the table, summary and plot again from an earlier run's CSV (with
+// --n and --strain for the title), e.g. after a change to the plot.
 // --jobs J: J runs at a time, each on its own thread (then --threads 1 is the sensible choice);
 // the longest runs start first. Wall times are then those of runs sharing the machine J ways.
 #include <QApplication>
@@ -28,6 +30,7 @@
 #include <iostream>
 #include <mutex>
 #include <numeric>
+#include <sstream>
 #include <thread>
 
 #include "bench_common.h"
@@ -114,101 +117,27 @@ struct Row {
   bool replica;
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  qputenv("QT_QPA_PLATFORM", "offscreen");
-  QApplication app(argc, argv);  // the plot is drawn with QCustomPlot
-  int n = 1000, replicas = 3, threads = 0, jobs = 1;
-  double strain = 0.2;
-  std::string dir = "bench-packings", out = "work_precision";
-  pillar::Params study;
-  const double limit = study.dt_stability_limit_s();
-  std::vector<double> dts;
-  for (double dt = study.dt_s; dt <= 0.5 * limit; dt *= 2) dts.push_back(dt);
-  dts.push_back(0.9 * limit);
-  std::vector<double> speedups{1, 10, 100, 1000};
-  for (int k = 1; k + 1 < argc; k += 2) {
-    const char* key = argv[k];
-    const char* value = argv[k + 1];
-    if (!std::strcmp(key, "--strain")) strain = std::atof(value);
-    else if (!std::strcmp(key, "--replicas")) replicas = std::max(2, std::atoi(value));
-    else if (!std::strcmp(key, "--dt")) dts = bench::double_list(value);
-    else if (!std::strcmp(key, "--speedup")) speedups = bench::double_list(value);
-    else if (!std::strcmp(key, "--n")) n = std::atoi(value);
-    else if (!std::strcmp(key, "--packings")) dir = value;
-    else if (!std::strcmp(key, "--out")) out = value;
-    else if (!std::strcmp(key, "--threads")) threads = std::atoi(value);
-    else if (!std::strcmp(key, "--jobs")) jobs = std::max(1, std::atoi(value));
-    else {
-      std::cerr << "unknown option " << key << " (see the comment at the top of bench_work_precision.cpp)\n";
-      return 2;
-    }
-  }
-  const pillar::Packing packing = bench::cached_packing(n, 1, dir);
-  study.n_grains = n;
-  const int bins = 20;
-  std::cerr << "reference: " << replicas << " replicas at dt = " << study.dt_s << " s, S = 1, to strain " << strain << "\n";
-  // Every run of the benchmark, replicas first, then the sweep, each writing its own slot.
-  std::mutex log;
-  std::vector<bench::ProtocolResult> reps(replicas);
-  std::vector<std::function<void()>> tasks;
-  for (int r = 0; r < replicas; ++r) {
-    tasks.push_back([&, r] {
-      reps[r] = bench::run_protocol(study, bench::perturbed(packing, r, study.diameter_large_m), strain, bins, threads);
-      std::lock_guard<std::mutex> lock(log);
-      std::cerr << "  replica " << r << ": " << reps[r].wall_s << " s, flow stress " << reps[r].flow_stress
-                << " m g mu / D\n";
-    });
-  }
-  struct Setting {
-    double dt_s, speedup;
-    bench::ProtocolResult run;
-  };
-  std::vector<Setting> sweep;
-  for (double s : speedups)
-    for (double dt : dts)
-      if (!(s == 1 && dt == study.dt_s)) sweep.push_back({dt, s, {}});  // not the reference itself
-  // Longest first (steps ~ 1 / (dt S)), so that the last runs to start are short.
-  std::vector<size_t> order(sweep.size());
-  std::iota(order.begin(), order.end(), size_t(0));
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-    return sweep[a].dt_s * sweep[a].speedup < sweep[b].dt_s * sweep[b].speedup;
-  });
-  for (size_t k : order) {
-    tasks.push_back([&, k] {
-      Setting& st = sweep[k];
-      pillar::Params p = study;
-      p.dt_s = st.dt_s;
-      p.bar_speedup = st.speedup;
-      st.run = bench::run_protocol(p, packing, strain, bins, threads);
-      std::lock_guard<std::mutex> lock(log);
-      std::cerr << "  dt = " << st.dt_s << " s, S = " << st.speedup << ": " << st.run.wall_s << " s"
-                << (st.run.stable ? "" : "  (stopped: " + st.run.failure + ")") << "\n";
-    });
-  }
-  run_all(tasks, jobs);
-  std::vector<Row> rows;
-  Errors floor;  // the noise floor: the largest leave-one-out error of the replicas
+// The CSV (also on stdout), the fastest settings and the plot, from the rows of every run. The
+// noise floor of a statistic is the largest leave-one-out error of the replicas.
+int write_outputs(const std::vector<Row>& rows, int n, double strain, const std::string& out) {
+  Errors floor;
   double reference_wall = 0;
-  for (int r = 0; r < replicas; ++r) {
-    std::vector<const bench::ProtocolResult*> others;
-    for (int q = 0; q < replicas; ++q)
-      if (q != r) others.push_back(&reps[q]);
-    const Errors e = errors(reps[r], mean_of(others));
+  int replicas = 0;
+  for (const Row& r : rows) {
+    if (!r.replica) continue;
     auto keep_largest = [](double& f, double v) { f = std::isnan(f) ? v : std::max(f, v); };
-    keep_largest(floor.curve, e.curve);
-    keep_largest(floor.flow, e.flow);
-    keep_largest(floor.shape, e.shape);
-    keep_largest(floor.d2min, e.d2min);
-    rows.push_back({study.dt_s, 1.0, reps[r].wall_s, true, e, true});
-    reference_wall += reps[r].wall_s / replicas;
+    keep_largest(floor.curve, r.err.curve);
+    keep_largest(floor.flow, r.err.flow);
+    keep_largest(floor.shape, r.err.shape);
+    keep_largest(floor.d2min, r.err.d2min);
+    reference_wall += r.wall_s;
+    ++replicas;
   }
-  std::vector<const bench::ProtocolResult*> all;
-  for (const auto& r : reps) all.push_back(&r);
-  const Reference ref = mean_of(all);
-  for (const Setting& st : sweep)
-    rows.push_back({st.dt_s, st.speedup, st.run.wall_s, st.run.stable, errors(st.run, ref), false});
+  reference_wall /= std::max(1, replicas);
+  std::vector<double> speedups;
+  for (const Row& r : rows)
+    if (!r.replica && std::find(speedups.begin(), speedups.end(), r.speedup) == speedups.end())
+      speedups.push_back(r.speedup);
   const auto x_noise = [&](double v, double f) { return f > 0 ? v / f : NAN; };
   std::ofstream csv(out + ".csv");
   const char* header =
@@ -266,15 +195,24 @@ int main(int argc, char** argv) {
       ry.push_back(r.err.largest());
     }
   plot.series.emplace_back("replicas of the reference (noise)", rx, ry, report::Series::Points, QColor(0, 0, 0), 9);
-  double lo = 1e30, hi = 0;
+  double lo = 1e30, hi = 0;  // the 2 % line across the runs that finished
   for (const Row& r : rows) {
+    if (!r.stable) continue;
     lo = std::min(lo, r.wall_s);
     hi = std::max(hi, r.wall_s);
   }
   plot.series.emplace_back("2 %", std::vector<double>{lo, hi}, std::vector<double>{0.02, 0.02},
                            report::Series::Line, QColor(150, 150, 150), 1.0);
-  plot.notes << QString::fromStdString("within the noise floor: " + describe(fastest_floor))
-             << QString::fromStdString("within 2 %: " + describe(fastest_2pc));
+  // Errors fall to the right (slower runs), so the lower left is free for the legend.
+  plot.legend_corner = Qt::AlignBottom | Qt::AlignLeft;
+  auto brief = [&](const Row* r) {
+    if (!r) return std::string("none of the settings");
+    char text[120];
+    std::snprintf(text, sizeof text, "dt = %g s, S = %g (%.1f s)", r->dt_s, r->speedup, r->wall_s);
+    return std::string(text);
+  };
+  plot.notes << QString::fromStdString("fastest within the noise floor: " + brief(fastest_floor))
+             << QString::fromStdString("fastest within 2 %: " + brief(fastest_2pc));
   QString error;
   if (!report::save_plot(plot, QString::fromStdString(out), &error)) {
     std::cerr << "cannot write the plot: " << error.toStdString() << "\n";
@@ -282,4 +220,119 @@ int main(int argc, char** argv) {
   }
   std::cerr << "wrote " << out << ".csv, " << out << ".png and " << out << ".pdf\n";
   return 0;
+}
+
+// --replot FILE.csv: the rows of an earlier run's table, to redraw its plot without the runs.
+std::vector<Row> read_rows(const std::string& file) {
+  std::ifstream in(file);
+  std::vector<Row> rows;
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("dt_s,speedup,wall_s,", 0) != 0) return rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) f.push_back(cell);
+    if (f.size() < 16) continue;
+    auto num = [&](int k) { return std::strtod(f[k].c_str(), nullptr); };
+    rows.push_back({num(0), num(1), num(2), num(4) != 0, Errors{num(5), num(7), num(9), num(11)}, f[15] == "replica"});
+  }
+  return rows;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  qputenv("QT_QPA_PLATFORM", "offscreen");
+  QApplication app(argc, argv);  // the plot is drawn with QCustomPlot
+  int n = 1000, replicas = 3, threads = 0, jobs = 1;
+  double strain = 0.2;
+  std::string dir = "bench-packings", out = "work_precision", replot;
+  pillar::Params study;
+  const double limit = study.dt_stability_limit_s();
+  std::vector<double> dts;
+  for (double dt = study.dt_s; dt <= 0.5 * limit; dt *= 2) dts.push_back(dt);
+  dts.push_back(0.9 * limit);
+  std::vector<double> speedups{1, 10, 100, 1000};
+  for (int k = 1; k + 1 < argc; k += 2) {
+    const char* key = argv[k];
+    const char* value = argv[k + 1];
+    if (!std::strcmp(key, "--strain")) strain = std::atof(value);
+    else if (!std::strcmp(key, "--replicas")) replicas = std::max(2, std::atoi(value));
+    else if (!std::strcmp(key, "--dt")) dts = bench::double_list(value);
+    else if (!std::strcmp(key, "--speedup")) speedups = bench::double_list(value);
+    else if (!std::strcmp(key, "--n")) n = std::atoi(value);
+    else if (!std::strcmp(key, "--packings")) dir = value;
+    else if (!std::strcmp(key, "--out")) out = value;
+    else if (!std::strcmp(key, "--threads")) threads = std::atoi(value);
+    else if (!std::strcmp(key, "--jobs")) jobs = std::max(1, std::atoi(value));
+    else if (!std::strcmp(key, "--replot")) replot = value;
+    else {
+      std::cerr << "unknown option " << key << " (see the comment at the top of bench_work_precision.cpp)\n";
+      return 2;
+    }
+  }
+  if (!replot.empty()) {
+    const std::vector<Row> rows = read_rows(replot);
+    if (rows.empty()) {
+      std::cerr << "'" << replot << "' is not a table of bench_work_precision (header dt_s,speedup,wall_s,...)\n";
+      return 2;
+    }
+    return write_outputs(rows, n, strain, out);
+  }
+  const pillar::Packing packing = bench::cached_packing(n, 1, dir);
+  study.n_grains = n;
+  const int bins = 20;
+  std::cerr << "reference: " << replicas << " replicas at dt = " << study.dt_s << " s, S = 1, to strain " << strain << "\n";
+  // Every run of the benchmark, replicas first, then the sweep, each writing its own slot.
+  std::mutex log;
+  std::vector<bench::ProtocolResult> reps(replicas);
+  std::vector<std::function<void()>> tasks;
+  for (int r = 0; r < replicas; ++r) {
+    tasks.push_back([&, r] {
+      reps[r] = bench::run_protocol(study, bench::perturbed(packing, r, study.diameter_large_m), strain, bins, threads);
+      std::lock_guard<std::mutex> lock(log);
+      std::cerr << "  replica " << r << ": " << reps[r].wall_s << " s, flow stress " << reps[r].flow_stress
+                << " m g mu / D\n";
+    });
+  }
+  struct Setting {
+    double dt_s, speedup;
+    bench::ProtocolResult run;
+  };
+  std::vector<Setting> sweep;
+  for (double s : speedups)
+    for (double dt : dts)
+      if (!(s == 1 && dt == study.dt_s)) sweep.push_back({dt, s, {}});  // not the reference itself
+  // Longest first (steps ~ 1 / (dt S)), so that the last runs to start are short.
+  std::vector<size_t> order(sweep.size());
+  std::iota(order.begin(), order.end(), size_t(0));
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return sweep[a].dt_s * sweep[a].speedup < sweep[b].dt_s * sweep[b].speedup;
+  });
+  for (size_t k : order) {
+    tasks.push_back([&, k] {
+      Setting& st = sweep[k];
+      pillar::Params p = study;
+      p.dt_s = st.dt_s;
+      p.bar_speedup = st.speedup;
+      st.run = bench::run_protocol(p, packing, strain, bins, threads);
+      std::lock_guard<std::mutex> lock(log);
+      std::cerr << "  dt = " << st.dt_s << " s, S = " << st.speedup << ": " << st.run.wall_s << " s"
+                << (st.run.stable ? "" : "  (stopped: " + st.run.failure + ")") << "\n";
+    });
+  }
+  run_all(tasks, jobs);
+  std::vector<Row> rows;
+  for (int r = 0; r < replicas; ++r) {  // each replica against the mean of the others
+    std::vector<const bench::ProtocolResult*> others;
+    for (int q = 0; q < replicas; ++q)
+      if (q != r) others.push_back(&reps[q]);
+    rows.push_back({study.dt_s, 1.0, reps[r].wall_s, true, errors(reps[r], mean_of(others)), true});
+  }
+  std::vector<const bench::ProtocolResult*> all;
+  for (const auto& r : reps) all.push_back(&r);
+  const Reference ref = mean_of(all);
+  for (const Setting& st : sweep)
+    rows.push_back({st.dt_s, st.speedup, st.run.wall_s, st.run.stable, errors(st.run, ref), false});
+  return write_outputs(rows, n, strain, out);
 }

@@ -2,6 +2,7 @@
 // state continues exactly as the uninterrupted run.
 #include <QtTest>
 
+#include <algorithm>
 #include <cstring>
 
 #include "pillar/world.h"
@@ -35,10 +36,12 @@ class TstDeterminism : public QObject {
     std::vector<pillar::WorldState> ends;
     for (int threads : {1, 2, 3}) {
       pillar::World w(p, scenes::pillar_packing(300, 5));
-      w.set_threads(threads, 0, 128);  // blocked and threaded even at N = 300: 3 blocks
+      w.set_threads(threads, 0, 128, 0);  // blocked and threaded even at N = 300: 3 blocks
+      w.set_adaptive_threads(false);        // the pool serves every step
       QCOMPARE(w.threads(), threads);
       w.advance(3000);
       QVERIFY(w.force_sum_blocked());
+      QCOMPARE(w.pooled_step_count(), threads > 1 ? std::int64_t(3000) : std::int64_t(0));
       ends.push_back(w.state());
     }
     QVERIFY(ends[0].x_m.size() == 300 && ends[0].step == 3000);
@@ -49,6 +52,27 @@ class TstDeterminism : public QObject {
       QVERIFY(std::memcmp(ends[0].torque_N_m.data(), ends[k].torque_N_m.data(), 300 * sizeof(double)) == 0);
       QVERIFY(ends[0].contacts.size() == ends[k].contacts.size());
     }
+  }
+
+  // The default thread choice (World::set_adaptive_threads): advance() gives chunks of 1000
+  // steps to the pool or to one thread by the clock. The first chunk always runs on the pool and
+  // the second on one thread (each option is measured before any choice), so a run of 5000
+  // steps has between 1000 and 4000 pooled steps, and the bits of one thread, whatever the clock
+  // says. The run advances in pieces of 300 steps, as the CLI and the GUI do, so chunks span calls.
+  void adaptiveThreadsKeepTheBits() {
+    const pillar::Params p = scenes::fast_compression(300);
+    pillar::World one(p, scenes::pillar_packing(300, 5));
+    one.set_threads(1, 0, 128, 0);
+    one.advance(5000);
+    pillar::World chosen(p, scenes::pillar_packing(300, 5));
+    chosen.set_threads(2, 0, 128, 0);
+    for (int k = 0; k < 5000; k += 300) chosen.advance(std::min(300, 5000 - k));
+    QCOMPARE(chosen.step_count(), std::int64_t(5000));
+    QVERIFY2(chosen.pooled_step_count() >= 1000 && chosen.pooled_step_count() <= 4000,
+             qPrintable(QString::number(chosen.pooled_step_count())));
+    QCOMPARE(one.pooled_step_count(), std::int64_t(0));
+    QVERIFY(same_state(one.state(), chosen.state()));
+    QVERIFY(std::memcmp(one.state().x_m.data(), chosen.state().x_m.data(), 300 * sizeof(double)) == 0);
   }
 
   // The AVX2 code where the CPU has it (the substrate stage four grains at a time, the kick and
@@ -64,7 +88,8 @@ class TstDeterminism : public QObject {
     auto run = [&](bool wide, int threads) {
       pillar::World w(p, scenes::pillar_packing(300, 5));
       w.set_sleeping(false);  // every grain through the lanes, every step
-      w.set_threads(threads, 0, 128);
+      w.set_threads(threads, 0, 128, 0);
+      w.set_adaptive_threads(false);
       w.set_wide_simd(wide);
       switch_obeyed = switch_obeyed && w.wide_simd() == (wide && cpu_has_avx2);
       w.advance(4000);

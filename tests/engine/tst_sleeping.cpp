@@ -146,15 +146,21 @@ class TstSleeping : public QObject {
     // Threads: from the saved state, in which grains sleep, 1 and 2 threads on 3 blocks; and 2
     // threads that serve only steps with at least 100 of the 300 grains awake. Here 88 to 104
     // are awake, so the run switches between one and two threads (about 1800 of its 3000 steps
-    // threaded, counted when this was written).
+    // threaded when this was written; the test asks for 300 to 2700).
     std::vector<pillar::WorldState> ends;
-    for (auto [threads, min_grains] : {std::pair{1, 0}, std::pair{2, 0}, std::pair{2, 100}}) {
+    std::vector<std::int64_t> pooled;
+    for (auto [threads, min_awake] : {std::pair{1, 0}, std::pair{2, 0}, std::pair{2, 100}}) {
       pillar::World threaded(first.state());
-      threaded.set_threads(threads, min_grains, 128);
+      threaded.set_threads(threads, 0, 128, min_awake);
+      threaded.set_adaptive_threads(false);
       QVERIFY(advance_counting(threaded, 3000) > 100);
       QVERIFY(threaded.force_sum_blocked());
       ends.push_back(threaded.state());
+      pooled.push_back(threaded.pooled_step_count());
     }
+    QCOMPARE(pooled[0], std::int64_t(0));
+    QCOMPARE(pooled[1], std::int64_t(3000));
+    QVERIFY2(pooled[2] > 300 && pooled[2] < 2700, qPrintable(QString::number(pooled[2])));
     QVERIFY(same_state(ends[0], ends[1]));
     QVERIFY(same_state(ends[0], ends[2]));
   }

@@ -86,10 +86,15 @@ class World {
 
   // Threads for the step (0 = all cores, at most 64). The trajectory is the same, bit for bit,
   // for every count. From min_grains on the force sum runs in blocks of block_grains grains
-  // (fixed, so part of the result); below, the step stays one plain loop on one thread (a second
-  // core costs more than it saves there). Tests lower both.
-  void set_threads(int threads, int min_grains = 4000, int block_grains = 4096);
+  // (fixed, so part of the result); below, the step stays one plain loop on one thread. A step
+  // with fewer than min_awake grains awake runs on one thread. Tests lower all three.
+  void set_threads(int threads, int min_grains = 1000, int block_grains = 512, int min_awake = 512);
   int threads() const;
+  // With more than one thread, advance() gives each chunk of 1000 steps to the pool or to one
+  // thread, whichever its clock found faster lately (on by default; a VM's second vCPU comes and
+  // goes with the host's load). Off, the pool serves every step it can. The bits are the same.
+  void set_adaptive_threads(bool on);
+  std::int64_t pooled_step_count() const;  // steps whose force sum ran on more than one thread
   // Whether the last force sum ran in blocks (false below min_grains, or if some pair reached
   // beyond the next block, when the plain loop serves every thread count alike).
   bool force_sum_blocked() const;

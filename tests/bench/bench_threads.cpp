@@ -7,6 +7,7 @@
 //   variant,n,steps,fastest_ns,median_ns,ratio_to_one_thread,pooled_fraction,max_dx_D
 // ratio_to_one_thread compares the fastest rounds; on stderr every round.
 // Usage: bench_threads [--state run.h5] [--n 1000] [--steps 20000] [--rounds 5] [--packings DIR]
+//                      [--sleeping 0|1] (default 1, as the CLI and the app run)
 // --state: start from the last frame of a trajectory (e.g. the study's protocol, sleeping on as
 // there); without it, the N pillar compressed with S = 1000 to strain 0.02, timed at S = 1000.
 #include <algorithm>
@@ -39,12 +40,14 @@ int main(int argc, char** argv) {
   std::string state_file, dir = "bench-packings";
   int n = 1000, rounds = 5;
   long steps = 20000;
+  bool sleeping = true;
   for (int k = 1; k + 1 < argc; k += 2) {
     if (!std::strcmp(argv[k], "--state")) state_file = argv[k + 1];
     else if (!std::strcmp(argv[k], "--n")) n = std::atoi(argv[k + 1]);
     else if (!std::strcmp(argv[k], "--steps")) steps = std::atol(argv[k + 1]);
     else if (!std::strcmp(argv[k], "--rounds")) rounds = std::atoi(argv[k + 1]);
     else if (!std::strcmp(argv[k], "--packings")) dir = argv[k + 1];
+    else if (!std::strcmp(argv[k], "--sleeping")) sleeping = std::atoi(argv[k + 1]) != 0;
   }
   pillar::WorldState start;
   if (!state_file.empty()) {
@@ -64,6 +67,7 @@ int main(int argc, char** argv) {
       pillar::World w(start);
       w.set_threads(v.threads);
       w.set_adaptive_threads(v.adaptive);
+      w.set_sleeping(sleeping);
       const auto t0 = std::chrono::steady_clock::now();
       w.advance(steps);
       const double ns = 1e9 * bench::seconds_since(t0) / double(steps) / double(n);

@@ -127,9 +127,12 @@ bool save_plot(const PlotSpec& spec, const QString& base, QString* error) {
   plot.rescaleAxes();
   for (QCPAxis* axis : {plot.xAxis, plot.yAxis}) {  // a little air around the data
     const QCPRange r = axis->range();
-    if (axis->scaleType() == QCPAxis::stLogarithmic) axis->setRange(r.lower / 1.5, r.upper * 1.5);
-    else axis->setRange(r.lower - 0.04 * r.size(), r.upper + 0.04 * r.size());
-    if (axis->scaleType() == QCPAxis::stLogarithmic) label_short_log_axis(axis);
+    if (axis->scaleType() == QCPAxis::stLogarithmic) {
+      axis->setRange(r.lower / 1.5, r.upper * 1.5);
+      label_short_log_axis(axis);
+    } else {
+      axis->setRange(r.lower - 0.04 * r.size(), r.upper + 0.04 * r.size());
+    }
   }
   if (spec.equal_aspect) {
     plot.replot();  // lays the axis rect out at the final size first

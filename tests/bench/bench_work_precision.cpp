@@ -163,12 +163,18 @@ int write_outputs(const std::vector<Row>& rows, int n, double strain, const std:
     if (worst_x <= 1.0 && (!fastest_floor || r.wall_s < fastest_floor->wall_s)) fastest_floor = &r;
     if (e.largest() <= 0.02 && (!fastest_2pc || r.wall_s < fastest_2pc->wall_s)) fastest_2pc = &r;
   }
-  auto describe = [&](const Row* r) {
+  // A setting in a word (the plot's notes), and with its share of the reference's time (stdout).
+  auto brief = [&](const Row* r) {
     if (!r) return std::string("none of the settings");
-    char text[160];
-    std::snprintf(text, sizeof text, "dt = %g s, S = %g: %.1f s (%.4f of the reference's %.1f s)", r->dt_s,
-                  r->speedup, r->wall_s, r->wall_s / reference_wall, reference_wall);
+    char text[120];
+    std::snprintf(text, sizeof text, "dt = %g s, S = %g (%.1f s)", r->dt_s, r->speedup, r->wall_s);
     return std::string(text);
+  };
+  auto describe = [&](const Row* r) {
+    if (!r) return brief(r);
+    char text[80];
+    std::snprintf(text, sizeof text, ", %.4f of the reference's %.1f s", r->wall_s / reference_wall, reference_wall);
+    return brief(r) + text;
   };
   std::cout << "# noise floor (relative): curve " << floor.curve << ", flow " << floor.flow << ", shape "
             << floor.shape << ", d2min " << floor.d2min << "\n";
@@ -205,12 +211,6 @@ int write_outputs(const std::vector<Row>& rows, int n, double strain, const std:
                            report::Series::Line, QColor(150, 150, 150), 1.0);
   // Errors fall to the right (slower runs), so the lower left is free for the legend.
   plot.legend_corner = Qt::AlignBottom | Qt::AlignLeft;
-  auto brief = [&](const Row* r) {
-    if (!r) return std::string("none of the settings");
-    char text[120];
-    std::snprintf(text, sizeof text, "dt = %g s, S = %g (%.1f s)", r->dt_s, r->speedup, r->wall_s);
-    return std::string(text);
-  };
   plot.notes << QString::fromStdString("fastest within the noise floor: " + brief(fastest_floor))
              << QString::fromStdString("fastest within 2 %: " + brief(fastest_2pc));
   QString error;

@@ -23,8 +23,8 @@ pillar_add_test(tst_energy_analytic fast)
 pillar_add_test(tst_packing fast)
 pillar_add_test(tst_determinism fast)
 pillar_add_test(tst_sleeping fast)
-pillar_add_test(tst_thread_choice fast)
-target_include_directories(tst_thread_choice PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)  # a private class
+pillar_add_test(tst_step_choice fast)
+target_include_directories(tst_step_choice PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)  # a private class
 pillar_add_test(tst_trajectory fast)
 pillar_add_test(tst_watchdog fast)
 pillar_add_test(tst_stability slow)

@@ -123,8 +123,9 @@ int drive(pillar::World& world, pillar::TrajectoryWriter& out, StressTable& tabl
               << " ns per grain-step";
     // The World's counters start when it is made, just before drive() (run and resume alike).
     const double made_steps = std::max(1.0, steps);
-    std::cerr << "; grains asleep " << 100.0 * double(world.asleep_grain_steps()) / (made_steps * world.size())
-              << " % of the time";
+    std::cerr << "; grains asleep " << 100.0 * double(world.sleepable_grain_steps()) / (made_steps * world.size())
+              << " % of the time, skipped " << 100.0 * double(world.asleep_grain_steps()) / (made_steps * world.size())
+              << " % (where the clock found skipping faster)";
     if (world.threads() > 1)
       std::cerr << ", " << 100.0 * double(world.pooled_step_count()) / made_steps << " % of steps on "
                 << world.threads() << " threads (the rest on one, by the clock)";

@@ -477,8 +477,9 @@ void SimWorker::run() {
             const double f_mean = 0.5 * (ring_bar_force_.front() + ring_bar_force_.back());
             kappa = f_mean > 0 ? p_gs / (f_mean * p.bar_velocity_m_per_s()) : NAN;
           }
-          // Mean fraction of grains asleep since the last sample.
-          const std::int64_t asleep_sum = world_->asleep_grain_steps(), steps_now = world_->step_count();
+          // Mean fraction of grains that could sleep since the last sample (whether the clock
+          // skipped them or found running them faster).
+          const std::int64_t asleep_sum = world_->sleepable_grain_steps(), steps_now = world_->step_count();
           double asleep = NAN;
           if (steps_now > sample_step_ && asleep_sum >= sample_asleep_sum_)
             asleep = double(asleep_sum - sample_asleep_sum_) / (double(steps_now - sample_step_) * world_->size());

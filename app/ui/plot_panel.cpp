@@ -29,7 +29,7 @@ PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent) {
   force_ = make_plot("strain", "F_bar [m g mu]");
   kappa_ = make_plot("strain", "kappa = P_gs / P_in");
   asleep_ = make_plot("strain", "grains asleep");
-  asleep_->setToolTip("Fraction of grains skipped by sleeping (stuck, touching only stuck grains): the exact saving");
+  asleep_->setToolTip("Fraction of grains that sleep: stuck to the substrate and touching only stuck grains. The engine skips them when its clock finds that faster (the exact saving)");
   // Live curves on one tab, the crossover cloud (computed on request) on the other.
   auto* tabs = new QTabWidget;
   auto* live = new QWidget;

@@ -1,8 +1,9 @@
 // Sleeping grains (model.md §5): the exact saving. A grain that stuck to the substrate last step
 // (v = 0, omega = 0 and, after the sticking rule, F = 0 and T = 0) does not move in this step's
-// drift. If every grain it touches now stuck too, and it does not touch the top bar (which moves
-// every step), each of its contacts sees the same overlap and zero slip, so its summed force is
-// the one that made it stick: it sticks again. Such a grain is asleep for this step: no work is
+// drift. If every grain it touches now or touched before this drift stuck too, and it does not
+// touch the top bar (which moves every step), each of its contacts sees the same overlap and
+// zero slip, and none has ended, so its summed force is the one that made it stick: it sticks
+// again. Such a grain is asleep for this step: no work is
 // done for it or for pairs of two sleepers.
 //
 // The choice depends on the state only (positions, velocities, forces), never on the pair list
@@ -11,6 +12,7 @@
 // force exactly (shear_update keeps the signed shear length instead of re-projecting it), and a
 // sleeper's awake neighbours add its pairs in the same order as without sleeping.
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "world_impl.h"
@@ -29,10 +31,18 @@ bool stuck_after_step(const GrainState& g, int i) {
          g.torque[i] == 0.0;
 }
 
-bool in_contact(const GrainState& g, const Pair& c) {
+// Whether a stuck grain's pair with a grain m that moved in this step's drift touches now, or
+// may have touched before the drift: m moved by dt |v_m| (v still holds the drift's velocity),
+// so a pair that touched then is now closer than R_i + R_j + dt |v_m|. A contact that just
+// ended changes the stuck grain's force as surely as one that goes on (session 9 found a run
+// where only the contacts touching now woke their grains, and a sleeper kept a force it no
+// longer had). The relative margin covers the rounding of the drift; waking a grain that could
+// have slept only costs time.
+bool touches_or_touched(const GrainState& g, const Pair& c, int m, double dt) {
   const double dx = g.x[c.i] - g.x[c.j], dy = g.y[c.i] - g.y[c.j];
-  const double rsum = g.radius[c.i] + g.radius[c.j];
-  return dx * dx + dy * dy < rsum * rsum;
+  const double moved = dt * std::sqrt(g.vx[m] * g.vx[m] + g.vy[m] * g.vy[m]);
+  const double reach = (g.radius[c.i] + g.radius[c.j] + moved) * (1.0 + 1e-12);
+  return dx * dx + dy * dy < reach * reach;
 }
 
 }  // namespace
@@ -42,11 +52,16 @@ void World::Impl::choose_sleepers() {
   const bool possible = sleeping && forces_trusted && params.mu_substrate > 0 && params.gravity_m_per_s2 > 0;
   asleep_count = 0;
   any_asleep = false;
-  if (!possible || sleep_pause_steps > 0) {
+  if (!possible) sleepable_count = 0;
+  // Acting: skipping sleepers in this step. Otherwise the choice may still be made, only to
+  // count them (sample_sleepers), and then dropped.
+  const bool acting = possible && sleep_allowed && sleep_pause_steps == 0;
+  if (!acting && !(possible && sample_sleepers)) {
     sleep_pause_steps = std::max(0, sleep_pause_steps - 1);
     moving_valid = false;
     return;
   }
+  sample_sleepers = false;
   if (!moving_valid) {  // after a step on every grain: read its result
     stuck.resize(size_t(n));
     moving.clear();
@@ -64,13 +79,14 @@ void World::Impl::choose_sleepers() {
   asleep.resize(size_t(n));
   std::memcpy(asleep.data(), stuck.data(), size_t(n));
   awake.assign(moving.begin(), moving.end());
-  // A stuck grain touching one that moved wakes. Pairs within the skin but apart do not count:
-  // they exert no force this step, whatever the list holds.
+  // A stuck grain that touches, or touched before this drift, one that moved wakes. Pairs
+  // within the skin but apart before and after do not count: they exert no force in either
+  // step, whatever the list holds.
   for (int m : moving) {
     for (int e = incidence.start[m]; e < incidence.start[m + 1]; ++e) {
       const Pair& c = list[size_t(incidence.entries[e] >> 1)];
       const int other = (incidence.entries[e] & 1) ? c.i : c.j;
-      if (asleep[size_t(other)] && in_contact(g, c)) {
+      if (asleep[size_t(other)] && touches_or_touched(g, c, m, params.dt_s)) {
         asleep[size_t(other)] = 0;
         awake.push_back(other);
       }
@@ -84,7 +100,12 @@ void World::Impl::choose_sleepers() {
       }
     }
   }
-  asleep_count = n - int(awake.size());
+  sleepable_count = n - int(awake.size());
+  if (!acting) {
+    moving_valid = false;
+    return;
+  }
+  asleep_count = sleepable_count;
   any_asleep = asleep_count > 0;
   // With few sleepers the lists cost more than they save: step every grain for a while. Both
   // ways give the same bits, so when to look again is only a matter of speed.

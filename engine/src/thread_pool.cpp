@@ -44,12 +44,17 @@ void ThreadPool::run(const std::function<void(int)>& job) {
   }
   std::lock_guard<std::mutex> serial(run_mutex_);
   pending_.store(int(workers_.size()), std::memory_order_relaxed);
-  {
+  job_ = &job;
+  // A spinning worker sees the new generation with no lock taken: at N = 1000 a step hands out
+  // four jobs of a few microseconds each, and every lock handed between the cores cost about as
+  // much as the job saved (session 9: two threads 1.11x faster than one in a quasistatic
+  // pillar). The lock and the notification are only for workers that went to sleep; seq_cst
+  // on both counters makes sure such a worker is either seen here or sees the new generation.
+  generation_.fetch_add(1, std::memory_order_seq_cst);
+  if (sleeping_.load(std::memory_order_seq_cst) > 0) {
     std::lock_guard<std::mutex> lock(wake_mutex_);
-    job_ = &job;
-    generation_.fetch_add(1, std::memory_order_release);
+    wake_.notify_all();
   }
-  wake_.notify_all();
   job(0);
   for (int round = 0; pending_.load(std::memory_order_acquire) != 0; ++round) wait_a_little(round);
 }
@@ -57,16 +62,23 @@ void ThreadPool::run(const std::function<void(int)>& job) {
 void ThreadPool::work(int t) {
   std::uint64_t seen = 0;
   while (true) {
+    bool woke = false;
     for (int round = 0; round < kPauses + kYields; ++round) {
-      if (generation_.load(std::memory_order_acquire) != seen || stop_.load(std::memory_order_relaxed)) break;
+      if (stop_.load(std::memory_order_relaxed)) return;
+      if (generation_.load(std::memory_order_acquire) != seen) {
+        woke = true;
+        break;
+      }
       wait_a_little(round);
     }
-    {
+    if (!woke) {
       std::unique_lock<std::mutex> lock(wake_mutex_);
-      wake_.wait(lock, [&] { return generation_.load(std::memory_order_acquire) != seen || stop_.load(); });
+      sleeping_.fetch_add(1, std::memory_order_seq_cst);
+      wake_.wait(lock, [&] { return generation_.load(std::memory_order_seq_cst) != seen || stop_.load(); });
+      sleeping_.fetch_sub(1, std::memory_order_relaxed);
       if (stop_) return;
-      seen = generation_.load(std::memory_order_acquire);
     }
+    seen = generation_.load(std::memory_order_acquire);
     (*job_)(t);
     pending_.fetch_sub(1, std::memory_order_release);
   }

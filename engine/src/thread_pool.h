@@ -33,6 +33,7 @@ class ThreadPool {
   std::condition_variable wake_;
   std::atomic<std::uint64_t> generation_{0};
   std::atomic<int> pending_{0};
+  std::atomic<int> sleeping_{0};  // workers waiting on wake_: only then does run() notify
   std::atomic<bool> stop_{false};
   const std::function<void(int)>* job_ = nullptr;
 };

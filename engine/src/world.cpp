@@ -225,9 +225,9 @@ void World::set_threads(int threads, int min_grains, int block_grains, int min_a
 bool World::force_sum_blocked() const { return impl_->blocked_step() && impl_->blocked.reach_ok; }
 
 int World::threads() const { return impl_->pool ? impl_->pool->size() : 1; }
-void World::set_adaptive_threads(bool on) {
-  impl_->adaptive_threads = on;
-  impl_->pool_allowed = true;
+void World::set_adaptive_step(bool on) {
+  impl_->adaptive_step = on;
+  impl_->pool_allowed = impl_->sleep_allowed = true;
 }
 std::int64_t World::pooled_step_count() const { return impl_->pooled_steps; }
 
@@ -237,6 +237,7 @@ bool World::wide_simd() const { return impl_->wide_simd && cpu_has_avx2(); }
 bool World::sleeping() const { return impl_->sleeping; }
 int World::asleep_count() const { return impl_->asleep_count; }
 std::int64_t World::asleep_grain_steps() const { return impl_->asleep_grain_steps; }
+std::int64_t World::sleepable_grain_steps() const { return impl_->sleepable_grain_steps; }
 void World::wake_all() { impl_->forces_trusted = false; }
 
 int World::pair_list_size() const { return int(impl_->pairs.pairs().size()); }

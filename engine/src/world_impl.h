@@ -5,7 +5,7 @@
 #include "grain_state.h"
 #include "incidence.h"
 #include "pair_list.h"
-#include "thread_choice.h"
+#include "step_choice.h"
 #include "thread_pool.h"
 #include "pillar/params.h"
 #include "pillar/world.h"
@@ -58,16 +58,20 @@ struct World::Impl {
     return blocked_step() && g.size() > force_block && pool && pool->size() > 1 && pool_allowed &&
            g.size() - asleep_count >= threaded_min_awake;
   }
-  // Chunks of steps on the pool or on one thread, by the clock (thread_choice.h); off, the pool
-  // serves every step it can (benchmarks of a fixed thread count).
-  bool adaptive_threads = true;
+  // Chunks of steps on the pool or on one thread, with or without sleepers, by the clock
+  // (step_choice.h); off, the pool serves every step it can and sleeping is on whenever it is
+  // set (benchmarks of a fixed setting).
+  bool adaptive_step = true;
   bool pool_allowed = true;
-  ThreadChoice thread_choice;
+  bool sleep_allowed = true;
+  StepChoice step_choice;
   std::int64_t pooled_steps = 0;  // steps whose force sum ran on more than one thread
   struct ChunkClock {
-    std::int64_t steps_done = 0, pooled_at_start = 0;
+    std::int64_t steps_done = 0;
+    int option = 0;
     double seconds = 0;
   } chunk;  // the chunk of steps World::advance is timing
+  unsigned step_options() const;  // the StepChoice options this World offers now
   // f(begin, end) over slices of the grains, one per thread when the step is threaded.
   template <class F>
   void for_grain_slices(F f) {
@@ -88,6 +92,12 @@ struct World::Impl {
   bool any_asleep = false;    // this step skips sleepers (and pairs of two sleepers)
   bool moving_valid = false;  // `moving` and `stuck` describe the last step's result
   int asleep_count = 0;         // grains skipped in this step
+  // Grains that could sleep (stuck, touching only stuck grains), also while the clock or the
+  // threshold keeps them awake: refreshed whenever the sleepers are chosen, and at the start of
+  // each chunk the clock runs without sleeping (sample_sleepers), for the asleep-fraction plot.
+  int sleepable_count = 0;
+  bool sample_sleepers = false;
+  std::int64_t sleepable_grain_steps = 0;  // the sum of sleepable_count over the steps
   int sleep_pause_steps = 0;    // steps on every grain before sleepers are looked for again
   std::int64_t asleep_grain_steps = 0;  // sum of asleep_count over the steps of this World
   std::vector<unsigned char> stuck, asleep;

@@ -136,6 +136,7 @@ void World::step() {
   }
   w.choose_sleepers();
   w.asleep_grain_steps += w.asleep_count;
+  w.sleepable_grain_steps += w.sleepable_count;
   w.contact_forces();
   auto t3 = Clock::now();
   w.profile.contacts_s += std::chrono::duration<double>(t3 - t1).count();
@@ -147,6 +148,20 @@ void World::step() {
   w.profile.substrate_s += seconds_since(t3);
 }
 
+// The options of the clock's choice: the pool where it can serve (more than one thread, and the
+// force sum in blocks, of which there are at least two), sleeping where it is on and can happen.
+unsigned World::Impl::step_options() const {
+  const bool pool_possible = pool && pool->size() > 1 && blocked_step() && g.size() > force_block;
+  const bool sleep_possible = sleeping && params.mu_substrate > 0 && params.gravity_m_per_s2 > 0;
+  unsigned options = 0;
+  for (int o = 0; o < StepChoice::kOptions; ++o) {
+    if ((o & StepChoice::kPool) && !pool_possible) continue;
+    if ((o & StepChoice::kSleep) && !sleep_possible) continue;
+    options |= 1u << o;
+  }
+  return options;
+}
+
 void World::advance(std::int64_t n) {
   Impl& w = *impl_;
   auto run = [&](std::int64_t steps) {
@@ -155,30 +170,29 @@ void World::advance(std::int64_t n) {
       if (watchdog_interval > 0 && w.step % watchdog_interval == 0) check_health();
     }
   };
-  const bool choice_matters = w.adaptive_threads && w.pool && w.pool->size() > 1 && w.blocked_step() &&
-                              w.g.size() > w.force_block;
-  if (!choice_matters) {
-    w.pool_allowed = true;
+  const unsigned options = w.step_options();
+  if (!w.adaptive_step || options == 1u) {  // no choice: everything this World has set
+    w.pool_allowed = w.sleep_allowed = true;
     run(n);
     return;
   }
-  // Chunks of ThreadChoice::kChunkSteps, which may span several calls (the GUI and the CLI
+  // Chunks of StepChoice::kChunkSteps, which may span several calls (the GUI and the CLI
   // advance a few hundred or thousand steps at a time); only time inside advance counts.
   while (n > 0) {
     if (w.chunk.steps_done == 0) {
-      w.pool_allowed = w.thread_choice.pool_next();
-      w.chunk.pooled_at_start = w.pooled_steps;
+      w.chunk.option = w.step_choice.next(options);
+      w.pool_allowed = (w.chunk.option & StepChoice::kPool) != 0;
+      w.sleep_allowed = (w.chunk.option & StepChoice::kSleep) != 0;
+      w.sample_sleepers = !w.sleep_allowed;  // keep the asleep-fraction plot true
     }
-    const std::int64_t k = std::min(n, ThreadChoice::kChunkSteps - w.chunk.steps_done);
+    const std::int64_t k = std::min(n, StepChoice::kChunkSteps - w.chunk.steps_done);
     const auto t0 = std::chrono::steady_clock::now();
     run(k);
     w.chunk.seconds += seconds_since(t0);
     w.chunk.steps_done += k;
     n -= k;
-    if (w.chunk.steps_done == ThreadChoice::kChunkSteps) {
-      // Counted by what the steps did: sleepers can keep an allowed pool idle.
-      const bool pooled = 2 * (w.pooled_steps - w.chunk.pooled_at_start) > ThreadChoice::kChunkSteps;
-      w.thread_choice.record(pooled, w.chunk.seconds / double(ThreadChoice::kChunkSteps));
+    if (w.chunk.steps_done == StepChoice::kChunkSteps) {
+      w.step_choice.record(w.chunk.option, w.chunk.seconds / double(StepChoice::kChunkSteps));
       w.chunk = {};
     }
   }

@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
       for (size_t b = 0; b < thread_counts.size(); ++b) {
         pillar::World flow(flows[a]);
         flow.set_threads(thread_counts[b]);
-        flow.set_adaptive_threads(false);  // the count asked for serves every step (bench_threads: by the clock)
+        flow.set_adaptive_step(false);  // the count asked for serves every step (bench_threads: by the clock)
         flow.set_sleeping(false);  // the plain step: every grain every step
         flow.set_wide_simd(wide_simd);
         flow.advance(200);  // warm-up

@@ -70,6 +70,7 @@ int main(int argc, char** argv) {
     const pillar::Params p = s.params;
     pillar::World plain(s), sleepy(s);
     plain.set_sleeping(false);
+    plain.set_adaptive_step(false);  // a fixed setting on both sides (the sleepy one steps by step())
     plain.set_threads(threads);
     sleepy.set_threads(threads);
     const long chunk = std::max(1L, steps / 10);

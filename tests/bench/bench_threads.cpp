@@ -1,5 +1,5 @@
 // bench_threads: one thread, two threads on every step, and two threads chosen chunk by chunk by
-// the clock (World::set_adaptive_threads, the default), from the same state in interleaved
+// the clock (World::set_adaptive_step, the default), from the same state in interleaved
 // rounds, so that all three see the same load on this shared machine. The trajectories must be
 // the same bits: max_dx_D is each variant's largest position difference from one thread's, in D
 // (0 when they agree).
@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
     for (Variant& v : variants) {
       pillar::World w(start);
       w.set_threads(v.threads);
-      w.set_adaptive_threads(v.adaptive);
+      w.set_adaptive_step(v.adaptive);
       w.set_sleeping(sleeping);
       const auto t0 = std::chrono::steady_clock::now();
       w.advance(steps);

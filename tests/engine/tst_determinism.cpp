@@ -37,7 +37,7 @@ class TstDeterminism : public QObject {
     for (int threads : {1, 2, 3}) {
       pillar::World w(p, scenes::pillar_packing(300, 5));
       w.set_threads(threads, 0, 128, 0);  // blocked and threaded even at N = 300: 3 blocks
-      w.set_adaptive_threads(false);        // the pool serves every step
+      w.set_adaptive_step(false);        // the pool serves every step
       QCOMPARE(w.threads(), threads);
       w.advance(3000);
       QVERIFY(w.force_sum_blocked());
@@ -54,7 +54,7 @@ class TstDeterminism : public QObject {
     }
   }
 
-  // The default thread choice (World::set_adaptive_threads): advance() gives chunks of 1000
+  // The default thread choice (World::set_adaptive_step): advance() gives chunks of 1000
   // steps to the pool or to one thread by the clock. The first chunk always runs on the pool and
   // the second on one thread (each option is measured before any choice), so a run of 5000
   // steps has between 1000 and 4000 pooled steps, and the bits of one thread, whatever the clock
@@ -89,7 +89,7 @@ class TstDeterminism : public QObject {
       pillar::World w(p, scenes::pillar_packing(300, 5));
       w.set_sleeping(false);  // every grain through the lanes, every step
       w.set_threads(threads, 0, 128, 0);
-      w.set_adaptive_threads(false);
+      w.set_adaptive_step(false);
       w.set_wide_simd(wide);
       switch_obeyed = switch_obeyed && w.wide_simd() == (wide && cpu_has_avx2);
       w.advance(4000);

@@ -110,6 +110,34 @@ class TstSleeping : public QObject {
     QCOMPARE(plain.asleep_count(), 0);
   }
 
+  // A faster compression (S = 200), where grains that move leave stuck ones: a contact that
+  // ends changes the stuck grain's force as much as one that goes on, so it must wake it. Until
+  // session 9 only contacts touching after the drift woke their grains, and this run left the
+  // plain one at step 1119 (a sleeper kept a push it no longer had). Also sleeping switched off
+  // and on every 1000 steps, as the clock does (World::set_adaptive_step), keeps the bits.
+  void aContactThatEndsWakesItsStuckGrain() {
+    const pillar::Params p = scenes::fast_compression(300, 200);
+    pillar::World sleepy(p, scenes::pillar_packing(300, 5)), plain(p, scenes::pillar_packing(300, 5)),
+        switched(p, scenes::pillar_packing(300, 5));
+    plain.set_sleeping(false);
+    double asleep_sum = 0;
+    const long steps = 4000;
+    for (long k = 1; k <= steps; ++k) {
+      switched.set_sleeping((k / 1000) % 2 == 1);
+      sleepy.step();
+      plain.step();
+      switched.step();
+      asleep_sum += sleepy.asleep_count();
+      if (k % 100 == 0) {
+        QVERIFY2(same_state(sleepy.state(), plain.state()), qPrintable(QString("sleeping differs at step %1").arg(k)));
+        QVERIFY2(same_state(switched.state(), plain.state()), qPrintable(QString("switching differs at step %1").arg(k)));
+      }
+    }
+    const double mean_asleep = asleep_sum / (double(steps) * 300);
+    qInfo("strain %.4f, mean asleep fraction %.3f", sleepy.strain(), mean_asleep);
+    QVERIFY2(mean_asleep > 0.2, "too few grains slept for the test to mean anything");
+  }
+
   // The same with the blocked force sum (three blocks at N = 300; one thread, which sums in the
   // same order as any number of them).
   void sleepingChangesNothingInTheBlockedSum() {
@@ -152,7 +180,7 @@ class TstSleeping : public QObject {
     for (auto [threads, min_awake] : {std::pair{1, 0}, std::pair{2, 0}, std::pair{2, 100}}) {
       pillar::World threaded(first.state());
       threaded.set_threads(threads, 0, 128, min_awake);
-      threaded.set_adaptive_threads(false);
+      threaded.set_adaptive_step(false);
       QVERIFY(advance_counting(threaded, 3000) > 100);
       QVERIFY(threaded.force_sum_blocked());
       ends.push_back(threaded.state());

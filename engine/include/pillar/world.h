@@ -90,10 +90,11 @@ class World {
   // with fewer than min_awake grains awake runs on one thread. Tests lower all three.
   void set_threads(int threads, int min_grains = 1000, int block_grains = 512, int min_awake = 512);
   int threads() const;
-  // With more than one thread, advance() gives each chunk of 1000 steps to the pool or to one
-  // thread, whichever its clock found faster lately (on by default; a VM's second vCPU comes and
-  // goes with the host's load). Off, the pool serves every step it can. The bits are the same.
-  void set_adaptive_threads(bool on);
+  // advance() runs each chunk of 1000 steps on the pool or on one thread, with or without
+  // sleeping grains, whichever its clock found fastest lately (on by default: a VM's second vCPU
+  // comes and goes with the host's load, and sleeping pays only when most grains sleep). Off,
+  // the pool serves every step it can and sleeping is as set_sleeping says. The bits are the same.
+  void set_adaptive_step(bool on);
   std::int64_t pooled_step_count() const;  // steps whose force sum ran on more than one thread
   // Whether the last force sum ran in blocks (false below min_grains, or if some pair reached
   // beyond the next block, when the plain loop serves every thread count alike).
@@ -116,6 +117,10 @@ class World {
   // The sum of asleep_count over every step of this World: differences give the mean asleep
   // fraction over any stretch of steps.
   std::int64_t asleep_grain_steps() const;
+  // The same sum of the grains that could sleep (stuck, touching only stuck grains), also in
+  // steps that ran them anyway because the clock found that faster (sampled once per chunk) or
+  // too few slept to pay: what the asleep-fraction plot shows. 0 while sleeping is off.
+  std::int64_t sleepable_grain_steps() const;
   void wake_all();
 
   std::int64_t watchdog_interval = 1000;

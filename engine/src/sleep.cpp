@@ -3,8 +3,9 @@
 // drift. If every grain it touches now or touched before this drift stuck too, and it does not
 // touch the top bar (which moves every step), each of its contacts sees the same overlap and
 // zero slip, and none has ended, so its summed force is the one that made it stick: it sticks
-// again. Such a grain is asleep for this step: no work is
-// done for it or for pairs of two sleepers.
+// again. Such a grain is asleep for this step: pairs of two sleepers are skipped, and its sums
+// are reset to the zero force of sticking. (The per-grain stages still run over every grain, in
+// lanes: the same bits for a stuck grain, and faster than lists.)
 //
 // The choice depends on the state only (positions, velocities, forces), never on the pair list
 // or its skin, so that a resumed run, or one with another skin or thread count, sleeps the same

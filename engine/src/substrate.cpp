@@ -185,13 +185,18 @@ void World::Impl::substrate_and_kick() {
     vy[i] += half_dt * fy[i] * inv_m[i];
     om[i] += dt * tq[i] * inv_i[i];
   };
-  if (any_asleep) {  // sleepers stick again (sleep.cpp): back to the zero force of sticking
-    for (int a : awake) finish(a);
+  if (any_asleep) {
+    // Sleepers stick again (sleep.cpp). Their sums are partial (pairs of two sleepers were
+    // skipped): set to the zero force of sticking, with v = 0 and omega = 0 they take the
+    // rule's sticking branch below and end as they were, bit for bit. The lanes over all
+    // grains beat a scalar pass over the awake list even with 61 % asleep (session 9).
     const unsigned char* sleeper = asleep.data();
     for (int i = 0; i < g.size(); ++i) {
-      if (sleeper[i]) fx[i] = fy[i] = tq[i] = 0.0;
+      const bool zero = sleeper[i] != 0;
+      fx[i] = zero ? 0.0 : fx[i];
+      fy[i] = zero ? 0.0 : fy[i];
+      tq[i] = zero ? 0.0 : tq[i];
     }
-    return;
   }
 #if defined(__SSE2__)
   if (friction) {

@@ -86,7 +86,8 @@ struct World::Impl {
   // Sleeping grains (model.md §5, exact; sleep.cpp). `forces_trusted`: the force arrays hold
   // the engine's own post-substrate sums of the last step (false for a fresh state or after an
   // edit), which is what lets a zero force and velocity mean "stuck". While any grain sleeps the
-  // step works on lists: `moving` (may drift) and `awake` (gets forces).
+  // step skips the pairs of two sleepers; `moving` (did not stick last step: may wake a
+  // stuck neighbour) and `awake` are kept for the choice of the next sleepers.
   bool sleeping = true;
   bool forces_trusted = false;
   bool any_asleep = false;    // this step skips sleepers (and pairs of two sleepers)

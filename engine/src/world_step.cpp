@@ -61,17 +61,9 @@ double World::Impl::kick_and_drift() {
   const double* __restrict inv_m = g.inv_mass.data();
   const double* __restrict xr = x_ref.data();
   const double* __restrict yr = y_ref.data();
-  if (moving_valid) {
-    // Stuck grains (v = 0, F = 0) would not move: only the others drift. The largest
-    // displacement then is a bound (a grain may have moved back since), which only makes a
-    // rebuild come earlier, and rebuilds never change results.
-    for (int i : moving) {
-      double disp2;
-      kick_drift_range(dt, x, y, vx, vy, fx, fy, inv_m, xr, yr, i, i + 1, &disp2);
-      disp2_bound = std::max(disp2_bound, disp2);
-    }
-    return disp2_bound;
-  }
+  // Every grain, sleepers too: a stuck grain (v = 0, F = 0) gets v += 0 and x += 0, the same bits
+  // as skipping it, and the four-lane loop over all grains was faster than a scalar one over
+  // the list of moving grains even with 61 % asleep (session 9, bench_sleep).
   double slice_max[64] = {};
   const bool wide = wide_simd && cpu_has_avx2();
   for_grain_slices([&](int i0, int i1, int slice) {

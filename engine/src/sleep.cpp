@@ -50,7 +50,7 @@ bool touches_or_touched(const GrainState& g, const Pair& c, int m, double dt) {
 
 void World::Impl::choose_sleepers() {
   const int n = g.size();
-  const bool possible = sleeping && forces_trusted && params.mu_substrate > 0 && params.gravity_m_per_s2 > 0;
+  const bool possible = sleeping_can_happen() && forces_trusted;
   asleep_count = 0;
   any_asleep = false;
   if (!possible) sleepable_count = 0;

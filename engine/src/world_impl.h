@@ -54,9 +54,9 @@ struct World::Impl {
   // pillar steps in microseconds, and waking a worker costs more than it saves. Nor a chunk of
   // steps that the thread choice gives to one thread (pool_allowed). The blocks, and so the
   // bits, are the same either way.
+  bool pool_can_serve() const { return blocked_step() && g.size() > force_block && pool && pool->size() > 1; }
   bool threaded_step() const {
-    return blocked_step() && g.size() > force_block && pool && pool->size() > 1 && pool_allowed &&
-           g.size() - asleep_count >= threaded_min_awake;
+    return pool_can_serve() && pool_allowed && g.size() - asleep_count >= threaded_min_awake;
   }
   // Chunks of steps on the pool or on one thread, with or without sleepers, by the clock
   // (step_choice.h); off, the pool serves every step it can and sleeping is on whenever it is
@@ -89,6 +89,8 @@ struct World::Impl {
   // step skips the pairs of two sleepers; `moving` (did not stick last step: may wake a
   // stuck neighbour) and `awake` are kept for the choice of the next sleepers.
   bool sleeping = true;
+  // Whether grains can stick at all: sleeping on, with substrate friction and gravity.
+  bool sleeping_can_happen() const { return sleeping && params.mu_substrate > 0 && params.gravity_m_per_s2 > 0; }
   bool forces_trusted = false;
   bool any_asleep = false;    // this step skips sleepers (and pairs of two sleepers)
   bool moving_valid = false;  // `moving` and `stuck` describe the last step's result
@@ -105,7 +107,6 @@ struct World::Impl {
   std::vector<int> moving, awake;
   Incidence incidence;  // each grain's pairs, built on demand after a rebuild
   bool incidence_valid = false;
-  double disp2_bound = 0;  // bound on the squared displacement of any grain since the rebuild
 
   std::vector<int> near_top, near_bottom;  // grains within reach of each bar at the last rebuild
   std::vector<double> x_ref, y_ref;        // positions at the last rebuild

@@ -82,8 +82,7 @@ double World::Impl::kick_and_drift() {
     }
     slice_max[slice] = max_disp2;
   });
-  disp2_bound = *std::max_element(slice_max, slice_max + 64);
-  return disp2_bound;
+  return *std::max_element(slice_max, slice_max + 64);
 }
 
 bool World::Impl::needs_rebuild(double max_disp2) const {
@@ -108,7 +107,6 @@ void World::Impl::rebuild() {
   }
   blocks_valid = false;
   incidence_valid = false;
-  disp2_bound = 0;
   ++profile.rebuilds;
 }
 
@@ -143,12 +141,10 @@ void World::step() {
 // The options of the clock's choice: the pool where it can serve (more than one thread, and the
 // force sum in blocks, of which there are at least two), sleeping where it is on and can happen.
 unsigned World::Impl::step_options() const {
-  const bool pool_possible = pool && pool->size() > 1 && blocked_step() && g.size() > force_block;
-  const bool sleep_possible = sleeping && params.mu_substrate > 0 && params.gravity_m_per_s2 > 0;
   unsigned options = 0;
   for (int o = 0; o < StepChoice::kOptions; ++o) {
-    if ((o & StepChoice::kPool) && !pool_possible) continue;
-    if ((o & StepChoice::kSleep) && !sleep_possible) continue;
+    if ((o & StepChoice::kPool) && !pool_can_serve()) continue;
+    if ((o & StepChoice::kSleep) && !sleeping_can_happen()) continue;
     options |= 1u << o;
   }
   return options;

@@ -43,10 +43,12 @@ void quiet() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 Handle open_file(const std::string& path, Mode mode) {
   quiet();
   namespace fs = std::filesystem;
-  if (mode == Mode::Create) {
+  if (mode == Mode::Create || mode == Mode::CreateLog) {
     hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
-    // 1.8 file format: readable by every current HDF5 reader (h5py, MDAnalysis, OVITO).
-    H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_LATEST);
+    // Create: the 1.8 file format, readable by every HDF5 reader (h5py, MDAnalysis, OVITO).
+    // CreateLog: the 1.10 format, which single-writer/multiple-reader mode needs (HDF5 1.10
+    // and later read it: h5py and OVITO have shipped such libraries for years).
+    H5Pset_libver_bounds(fapl, mode == Mode::Create ? H5F_LIBVER_V18 : H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
     // Space freed in the file is never reused: appending to a compressed chunk writes the chunk
     // anew elsewhere, and if the old place were handed out again before the chunk index on disk
     // points away from it, a kill in between would damage a frame already complete
@@ -70,11 +72,34 @@ Handle open_file(const std::string& path, Mode mode) {
   if (is_h5 <= 0)
     fail("'" + path + "' is not an HDF5 file (no HDF5 signature); PillarLab reads the .h5 "
          "files that pillarlab-cli writes");
-  hid_t f = H5Fopen(path.c_str(), mode == Mode::Read ? H5F_ACC_RDONLY : H5F_ACC_RDWR, H5P_DEFAULT);
+  hid_t f = -1;
+  if (mode == Mode::Read) {
+    f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    // A log still being written, or left by a writer that was killed, carries the writer's
+    // marks; a single-writer/multiple-reader read opens it as it is on disk, consistent.
+    if (f < 0) f = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+  } else {
+    // Clears the marks a killed writer left, which would refuse the file (what h5clear -s does;
+    // the property is the library's own, and where it is missing the open goes on without it).
+    hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    hbool_t clear = 1;
+    H5Pset(fapl, "clear_status_flags", &clear);
+    f = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl);
+    H5Pclose(fapl);
+  }
   if (f < 0)
     fail("'" + path + "' is an HDF5 file but cannot be opened: it is damaged or truncated" +
          std::string(mode == Mode::ReadWrite ? ", read-only, or open in another program" : ""));
   return Handle(f, H5Fclose);
+}
+
+bool start_swmr_write(const Handle& file) {
+  H5F_info2_t info;
+  if (H5Fget_info2(file.get(), &info) < 0) fail("cannot read the file's superblock");
+  if (info.super.version < 3) return false;  // the 1.8 format: written as before
+  if (H5Fset_libver_bounds(file.get(), H5F_LIBVER_LATEST, H5F_LIBVER_LATEST) < 0 || H5Fstart_swmr_write(file.get()) < 0)
+    fail("cannot start writing the file in single-writer mode");
+  return true;
 }
 
 void flush(const Handle& file) {

@@ -31,9 +31,20 @@ class Handle {
 // Silences HDF5's own error printing; our messages replace it.
 void quiet();
 
-enum class Mode { Read, ReadWrite, Create };
+// CreateLog: a file that grows while a run writes it (trajectories), in the HDF5 1.10 format so
+// that start_swmr_write can keep it consistent at every moment (see there). Create: every other
+// file, in the 1.8 format that every current reader opens.
+enum class Mode { Read, ReadWrite, Create, CreateLog };
 // Opens or creates a file; on failure explains whether it is missing, not HDF5, or damaged.
+// Read also opens a log that a writer has open or left behind when it was killed (SWMR read);
+// ReadWrite clears the marks such a writer left.
 Handle open_file(const std::string& path, Mode mode);
+// From here on HDF5 writes the file's metadata in dependency order (single-writer/multiple-
+// reader mode), so that a kill at any moment, even inside a flush, leaves a file whose complete
+// frames all read back. Without it a kill inside a flush once left the chunk index of a dataset
+// half written (tst_crash_safety, sessions 4 and 9). Needs a CreateLog file, or one reopened
+// from it; returns false (and changes nothing) for a file of the 1.8 format, written before.
+bool start_swmr_write(const Handle& file);
 void flush(const Handle& file);
 
 bool exists(hid_t loc, const std::string& path);

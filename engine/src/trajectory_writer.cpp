@@ -27,6 +27,16 @@ struct TrajectoryWriter::Impl {
   // stored; 2 in older files, which an append keeps.
   hsize_t shear_columns = 3;
 
+  // Single-writer mode (h5::start_swmr_write) from the first frame or sample on: the settings
+  // (attributes) are written before it, and a resume shrinks the unfinished rows before it.
+  bool swmr_started = false;
+  void start_swmr_once() {
+    if (swmr_started) return;
+    h5::flush(file);
+    h5::start_swmr_write(file);
+    swmr_started = true;
+  }
+
   void open_all();
   void drop_unfinished();
 };
@@ -163,7 +173,7 @@ TrajectoryWriter::TrajectoryWriter() : impl_(std::make_unique<Impl>()) {}
 TrajectoryWriter::TrajectoryWriter(const std::string& path, const World& world)
     : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
-  impl_->file = h5::open_file(path, h5::Mode::Create);
+  impl_->file = h5::open_file(path, h5::Mode::CreateLog);
   write_header(impl_->file.get(), world);
   create_datasets(impl_->file.get(), hsize_t(world.size()));
   impl_->open_all();
@@ -176,7 +186,7 @@ TrajectoryWriter TrajectoryWriter::append(const std::string& path) {
   w.impl_->path = path;
   w.impl_->file = h5::open_file(path, h5::Mode::ReadWrite);
   w.impl_->open_all();
-  w.impl_->drop_unfinished();
+  w.impl_->drop_unfinished();  // shrinking datasets: before single-writer mode, which only grows them
   h5::flush(w.impl_->file);
   return w;
 }
@@ -191,6 +201,7 @@ void TrajectoryWriter::write_frame(const World& world) { write_frame(world.state
 
 void TrajectoryWriter::write_frame(const WorldState& s) {
   Impl& w = *impl_;
+  w.start_swmr_once();
   const int n = int(s.x_m.size());
   std::vector<double> pair2(2 * size_t(n));
   auto interleave = [&](const std::vector<double>& a, const std::vector<double>& b) {
@@ -251,6 +262,7 @@ void TrajectoryWriter::set_setting(const std::string& key, const std::string& va
 
 void TrajectoryWriter::write_sample(const Observables& o) {
   Impl& w = *impl_;
+  w.start_swmr_once();
   const double values[] = {o.strain, o.bar_top_y_m, o.bar_force_N, o.width_m, o.stress_N_per_m, o.bar_work_J};
   static_assert(std::size(values) == std::size(layout::kObservables));
   for (size_t k = 0; k < w.observables.size(); ++k)

@@ -46,8 +46,8 @@ Handle open_file(const std::string& path, Mode mode) {
   if (mode == Mode::Create || mode == Mode::CreateLog) {
     hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
     // Create: the 1.8 file format, readable by every HDF5 reader (h5py, MDAnalysis, OVITO).
-    // CreateLog: the 1.10 format, which single-writer/multiple-reader mode needs (HDF5 1.10
-    // and later read it: h5py and OVITO have shipped such libraries for years).
+    // CreateLog: the 1.10 format, which single-writer/multiple-reader mode needs (every HDF5
+    // library from 1.10 on reads it).
     H5Pset_libver_bounds(fapl, mode == Mode::Create ? H5F_LIBVER_V18 : H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
     // Space freed in the file is never reused: appending to a compressed chunk writes the chunk
     // anew elsewhere, and if the old place were handed out again before the chunk index on disk
@@ -86,6 +86,14 @@ Handle open_file(const std::string& path, Mode mode) {
     H5Pset(fapl, "clear_status_flags", &clear);
     f = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl);
     H5Pclose(fapl);
+    // Such a writer's superblock may give an end of the allocated space (EOA) short of data it
+    // wrote and indexed since (in SWMR mode the superblock is not rewritten at every flush):
+    // take the end of the file as the EOA, so that those chunks are read and nothing is
+    // allocated over them (what h5clear -i does; no change for a file closed properly).
+    if (f >= 0 && H5Fincrement_filesize(f, 0) < 0) {
+      H5Fclose(f);
+      f = -1;
+    }
   }
   if (f < 0)
     fail("'" + path + "' is an HDF5 file but cannot be opened: it is damaged or truncated" +

@@ -4,6 +4,9 @@
 
 #include <hdf5.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -29,6 +32,49 @@ class TstTrajectory : public QObject {
   std::string path(const char* name) const { return (dir_.path() + "/" + name).toStdString(); }
 
  private slots:
+  // A writer that dies without closing its file (as after SIGKILL between two flushes): a child
+  // process writes 60 frames in single-writer mode and leaves with _exit, so HDF5 never closes
+  // the file, whose superblock still marks it open for writing. Every frame reads back (as a
+  // SWMR reader), and an append (resume) clears the marks and continues it. (A kill inside a
+  // flush can also leave the recorded end of allocated space short of chunks already indexed;
+  // that case needs a kill at the right moment, and tst_crash_safety's random kills cover it.)
+  void aFileWhoseWriterDiedReadsAndContinues() {
+    const pillar::Params p = scenes::fast_compression(200);
+    const std::string file = path("died.h5");
+    const pid_t child = fork();
+    QVERIFY(child >= 0);
+    if (child == 0) {
+      pillar::World w(p, scenes::pillar_packing(200, 1));
+      pillar::TrajectoryWriter* out = new pillar::TrajectoryWriter(file, w);  // never closed
+      for (int f = 0; f < 60; ++f) {
+        out->write_sample(w.observe());
+        out->write_frame(w);
+        w.advance(200);
+      }
+      _exit(0);
+    }
+    int status = 0;
+    waitpid(child, &status, 0);
+    QVERIFY(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    pillar::WorldState last;
+    {
+      pillar::TrajectoryReader in(file);
+      QCOMPARE(in.frame_count(), std::int64_t(60));
+      for (int f = 0; f < 60; ++f) last = in.state(f);
+    }
+    {
+      pillar::TrajectoryWriter out = pillar::TrajectoryWriter::append(file);
+      pillar::World w(last);
+      for (int f = 0; f < 5; ++f) {
+        w.advance(200);
+        out.write_frame(w);
+      }
+    }
+    pillar::TrajectoryReader in(file);
+    QCOMPARE(in.frame_count(), std::int64_t(65));
+    QCOMPARE(in.state(64).step, last.step + 1000);
+  }
+
   void roundTripIsExact() {
     const pillar::Params p = scenes::fast_compression(200);
     pillar::World w(p, scenes::pillar_packing(200, 1));

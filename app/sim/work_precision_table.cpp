@@ -1,5 +1,7 @@
 #include "work_precision_table.h"
 
+#include <algorithm>
+
 #include <QFile>
 #include <QStringList>
 #include <cmath>
@@ -18,6 +20,7 @@ WorkPrecisionTable WorkPrecisionTable::parse(const QString& csv_text) {
   const int dt = header.indexOf("dt_s"), s = header.indexOf("speedup"), ratio = header.indexOf("wall_over_reference"),
             stable = header.indexOf("stable"), err = header.indexOf("largest_err"),
             noise = header.indexOf("largest_x_noise"), kind = header.indexOf("kind");
+  const int draws = header.indexOf("draws");  // since session 10; older tables ran each setting once
   if (std::min({dt, s, ratio, stable, err, noise, kind}) < 0) return t;
   for (int k = 1; k < lines.size(); ++k) {
     if (lines[k].startsWith('#')) continue;
@@ -32,6 +35,7 @@ WorkPrecisionTable WorkPrecisionTable::parse(const QString& csv_text) {
     r.largest_err = f[err].toDouble();  // "nan" for a run the watchdog stopped
     r.largest_x_noise = f[noise].toDouble();
     r.replica = f[kind] == "replica";
+    if (draws >= 0) r.draws = std::max(1, f[draws].toInt());
     if (!(ok[0] && ok[1] && ok[2] && ok[3])) return {};
     t.rows_.push_back(r);
   }
@@ -110,11 +114,13 @@ QString WorkPrecisionTable::describe(double dt_s, double speedup) const {
   if (r.replica) return QString("the study's dt and bar speed: the reference itself (%1)").arg(where);
   if (!r.stable) return QString("estimated: unstable, the watchdog stopped this setting (%1)").arg(where);
   if (!(r.largest_err <= 1.0)) return QString("estimated: unusable, the measured error was above 100 % (%1)").arg(where);
-  return QString("estimated error against the study's dt and v_c: %1 % (%2 x the noise floor), run time x %3 (%4)")
+  const QString worst = r.draws > 1 ? QString(", the worst of %1 runs").arg(r.draws) : QString();
+  return QString("estimated error against the study's dt and v_c: %1 % (%2 x the noise floor%5), run time x %3 (%4)")
       .arg(100 * r.largest_err, 0, 'g', 2)
       .arg(r.largest_x_noise, 0, 'g', 2)
       .arg(r.wall_over_reference, 0, 'g', 2)
-      .arg(where);
+      .arg(where)
+      .arg(worst);
 }
 
 }  // namespace sim

@@ -15,6 +15,7 @@ struct WorkPrecisionRow {
   double largest_err = 0;      // the largest relative error of the four statistics
   double largest_x_noise = 0;  // the same as a multiple of each statistic's noise floor
   bool stable = true, replica = false;
+  int draws = 1;  // runs of this setting from different replicas' packings; the errors are the worst
 };
 
 class WorkPrecisionTable {

@@ -75,6 +75,21 @@ class TstWorkPrecisionTable : public QObject {
     QVERIFY2(why.contains("1.5 x"), qPrintable(why));
   }
 
+  // Since session 10 a cheap setting runs several times (the `draws` column); its errors are the
+  // worst draw's, and the estimate says so. Tables without the column read as one draw each.
+  void drawsAreReadAndNamed() {
+    const QString header = QString(kHeader).trimmed() + ",draws\n";
+    const QString text = header + "1e-05,1,100,1,1,0.04,1,0.04,1,0.04,1,0.04,1,0.04,1,replica,1\n"
+                                  "2e-05,30,2,0.02,1,0.03,0.8,0.01,0.5,0.01,0.5,0.01,0.5,0.03,0.8,sweep,3\n";
+    const auto t = sim::WorkPrecisionTable::parse(text);
+    QCOMPARE(int(t.rows().size()), 2);
+    QCOMPARE(t.rows()[1].draws, 3);
+    QCOMPARE(t.rows()[0].draws, 1);
+    QVERIFY2(t.describe(2e-5, 30).contains("worst of 3 runs"), qPrintable(t.describe(2e-5, 30)));
+    QVERIFY(!t.describe(1e-5, 1).contains("worst"));
+    QCOMPARE(sim::WorkPrecisionTable::parse(sample()).rows()[1].draws, 1);
+  }
+
   // The table built into the app is bench_work_precision's output and names a default.
   void theBuiltInTableHasADefault() {
     const auto& t = sim::WorkPrecisionTable::builtin();

@@ -21,10 +21,19 @@
 // --n and --strain for the title), e.g. after a change to the plot.
 // --jobs J: J runs at a time, each on its own thread (then --threads 1 is the sensible choice);
 // the longest runs start first. Wall times are then those of runs sharing the machine J ways.
+// --cache DIR (default <out>_runs): every run's statistics are kept there, one file per run, and
+// a run whose file is there is not made again. So new settings can be swept later against the same
+// replicas. Delete the directory after a change to the model or to the statistics.
+// --draws K: a setting that costs at most a tenth of the reference (dt S >= 10 dt_study) runs K
+// times, from the packings of replicas 0 .. K-1; its row has the largest error of its draws for
+// each statistic and their mean wall time, so it counts as within the floor only if every draw is.
+// A single run of a setting is one draw of its scatter: with one draw, a setting near the floor
+// lands on either side of it by chance.
 #include <QApplication>
 
 #include <atomic>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -35,6 +44,7 @@
 
 #include "bench_common.h"
 #include "plot_figure.h"
+#include "protocol_result_file.h"
 #include "protocol_run.h"
 
 namespace {
@@ -115,6 +125,7 @@ struct Row {
   bool stable;
   Errors err;
   bool replica;
+  int draws = 1;
 };
 
 // The CSV (also on stdout), the fastest settings and the plot, from the rows of every run. The
@@ -142,7 +153,7 @@ int write_outputs(const std::vector<Row>& rows, int n, double strain, const std:
   std::ofstream csv(out + ".csv");
   const char* header =
       "dt_s,speedup,wall_s,wall_over_reference,stable,curve_err,curve_x_noise,flow_err,flow_x_noise,"
-      "shape_err,shape_x_noise,d2min_err,d2min_x_noise,largest_err,largest_x_noise,kind\n";
+      "shape_err,shape_x_noise,d2min_err,d2min_x_noise,largest_err,largest_x_noise,kind,draws\n";
   csv << header;
   std::cout << header;
   const Row* fastest_floor = nullptr;
@@ -152,11 +163,11 @@ int write_outputs(const std::vector<Row>& rows, int n, double strain, const std:
     const double worst_x = std::max({x_noise(e.curve, floor.curve), x_noise(e.flow, floor.flow),
                                      x_noise(e.shape, floor.shape), x_noise(e.d2min, floor.d2min)});
     char line[512];
-    std::snprintf(line, sizeof line, "%.4g,%g,%.4g,%.4g,%d,%.4g,%.3g,%.4g,%.3g,%.4g,%.3g,%.4g,%.3g,%.4g,%.3g,%s\n",
+    std::snprintf(line, sizeof line, "%.4g,%g,%.4g,%.4g,%d,%.4g,%.3g,%.4g,%.3g,%.4g,%.3g,%.4g,%.3g,%.4g,%.3g,%s,%d\n",
                   r.dt_s, r.speedup, r.wall_s, r.wall_s / reference_wall, r.stable ? 1 : 0, e.curve,
                   x_noise(e.curve, floor.curve), e.flow, x_noise(e.flow, floor.flow), e.shape,
                   x_noise(e.shape, floor.shape), e.d2min, x_noise(e.d2min, floor.d2min), e.largest(), worst_x,
-                  r.replica ? "replica" : "sweep");
+                  r.replica ? "replica" : "sweep", r.draws);
     csv << line;
     std::cout << line;
     if (r.replica || !r.stable) continue;
@@ -167,7 +178,8 @@ int write_outputs(const std::vector<Row>& rows, int n, double strain, const std:
   auto brief = [&](const Row* r) {
     if (!r) return std::string("none of the settings");
     char text[120];
-    std::snprintf(text, sizeof text, "dt = %g s, S = %g (%.1f s)", r->dt_s, r->speedup, r->wall_s);
+    std::snprintf(text, sizeof text, "dt = %g s, S = %g (%.1f s%s)", r->dt_s, r->speedup, r->wall_s,
+                  r->draws > 1 ? (", " + std::to_string(r->draws) + " draws").c_str() : "");
     return std::string(text);
   };
   auto describe = [&](const Row* r) {
@@ -234,7 +246,9 @@ std::vector<Row> read_rows(const std::string& file) {
     for (std::string cell; std::getline(cells, cell, ',');) f.push_back(cell);
     if (f.size() < 16) continue;
     auto num = [&](int k) { return std::strtod(f[k].c_str(), nullptr); };
-    rows.push_back({num(0), num(1), num(2), num(4) != 0, Errors{num(5), num(7), num(9), num(11)}, f[15] == "replica"});
+    const int draws = f.size() > 16 ? std::max(1, std::atoi(f[16].c_str())) : 1;
+    rows.push_back({num(0), num(1), num(2), num(4) != 0, Errors{num(5), num(7), num(9), num(11)}, f[15] == "replica",
+                    draws});
   }
   return rows;
 }
@@ -244,9 +258,9 @@ std::vector<Row> read_rows(const std::string& file) {
 int main(int argc, char** argv) {
   qputenv("QT_QPA_PLATFORM", "offscreen");
   QApplication app(argc, argv);  // the plot is drawn with QCustomPlot
-  int n = 1000, replicas = 3, threads = 0, jobs = 1;
+  int n = 1000, replicas = 3, threads = 0, jobs = 1, draws = 1;
   double strain = 0.2;
-  std::string dir = "bench-packings", out = "work_precision", replot;
+  std::string dir = "bench-packings", out = "work_precision", replot, cache;
   pillar::Params study;
   const double limit = study.dt_stability_limit_s();
   std::vector<double> dts;
@@ -266,6 +280,8 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(key, "--threads")) threads = std::atoi(value);
     else if (!std::strcmp(key, "--jobs")) jobs = std::max(1, std::atoi(value));
     else if (!std::strcmp(key, "--replot")) replot = value;
+    else if (!std::strcmp(key, "--cache")) cache = value;
+    else if (!std::strcmp(key, "--draws")) draws = std::max(1, std::atoi(value));
     else {
       std::cerr << "unknown option " << key << " (see the comment at the top of bench_work_precision.cpp)\n";
       return 2;
@@ -282,45 +298,61 @@ int main(int argc, char** argv) {
   const pillar::Packing packing = bench::cached_packing(n, 1, dir);
   study.n_grains = n;
   const int bins = 20;
-  std::cerr << "reference: " << replicas << " replicas at dt = " << study.dt_s << " s, S = 1, to strain " << strain << "\n";
-  // Every run of the benchmark, replicas first, then the sweep, each writing its own slot.
+  if (cache.empty()) cache = out + "_runs";
+  std::error_code made;
+  std::filesystem::create_directories(cache, made);
+  if (made) {
+    std::cerr << "cannot make the directory '" << cache << "' for the runs' results: " << made.message() << "\n";
+    return 2;
+  }
+  std::cerr << "reference: " << replicas << " replicas at dt = " << study.dt_s << " s, S = 1, to strain " << strain
+            << "; results kept in " << cache << "/\n";
+  // One run: from the cache if it is there, else made and saved. Each writes its own slot.
   std::mutex log;
+  auto run_or_load = [&](const pillar::Params& p, int draw, bench::ProtocolResult* result, const std::string& what) {
+    const std::string file = bench::result_file_name(cache, n, strain, p.dt_s, p.bar_speedup, draw);
+    const bool cached = bench::load_result(file, result);
+    if (!cached) {
+      *result = bench::run_protocol(p, bench::perturbed(packing, draw, study.diameter_large_m), strain, bins, threads);
+      bench::save_result(*result, file);
+    }
+    std::lock_guard<std::mutex> lock(log);
+    std::cerr << "  " << what << ": " << result->wall_s << " s" << (cached ? " (cached)" : "");
+    if (result->stable) std::cerr << ", flow stress " << result->flow_stress << " m g mu / D\n";
+    else std::cerr << "  (stopped: " << result->failure << ")\n";
+  };
   std::vector<bench::ProtocolResult> reps(replicas);
   std::vector<std::function<void()>> tasks;
-  for (int r = 0; r < replicas; ++r) {
-    tasks.push_back([&, r] {
-      reps[r] = bench::run_protocol(study, bench::perturbed(packing, r, study.diameter_large_m), strain, bins, threads);
-      std::lock_guard<std::mutex> lock(log);
-      std::cerr << "  replica " << r << ": " << reps[r].wall_s << " s, flow stress " << reps[r].flow_stress
-                << " m g mu / D\n";
-    });
-  }
+  for (int r = 0; r < replicas; ++r)
+    tasks.push_back([&, r] { run_or_load(study, r, &reps[r], "replica " + std::to_string(r)); });
   struct Setting {
     double dt_s, speedup;
-    bench::ProtocolResult run;
+    std::vector<bench::ProtocolResult> runs;  // one per draw
   };
   std::vector<Setting> sweep;
   for (double s : speedups)
-    for (double dt : dts)
-      if (!(s == 1 && dt == study.dt_s)) sweep.push_back({dt, s, {}});  // not the reference itself
+    for (double dt : dts) {
+      if (s == 1 && dt == study.dt_s) continue;  // not the reference itself
+      const bool cheap = dt * s >= 10 * study.dt_s * (1 - 1e-9);
+      sweep.push_back({dt, s, std::vector<bench::ProtocolResult>(size_t(cheap ? draws : 1))});
+    }
   // Longest first (steps ~ 1 / (dt S)), so that the last runs to start are short.
   std::vector<size_t> order(sweep.size());
   std::iota(order.begin(), order.end(), size_t(0));
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
     return sweep[a].dt_s * sweep[a].speedup < sweep[b].dt_s * sweep[b].speedup;
   });
-  for (size_t k : order) {
-    tasks.push_back([&, k] {
-      Setting& st = sweep[k];
-      pillar::Params p = study;
-      p.dt_s = st.dt_s;
-      p.bar_speedup = st.speedup;
-      st.run = bench::run_protocol(p, packing, strain, bins, threads);
-      std::lock_guard<std::mutex> lock(log);
-      std::cerr << "  dt = " << st.dt_s << " s, S = " << st.speedup << ": " << st.run.wall_s << " s"
-                << (st.run.stable ? "" : "  (stopped: " + st.run.failure + ")") << "\n";
-    });
-  }
+  for (size_t k : order)
+    for (size_t d = 0; d < sweep[k].runs.size(); ++d)
+      tasks.push_back([&, k, d] {
+        Setting& st = sweep[k];
+        pillar::Params p = study;
+        p.dt_s = st.dt_s;
+        p.bar_speedup = st.speedup;
+        std::ostringstream what;
+        what << "dt = " << st.dt_s << " s, S = " << st.speedup << ", draw " << d;
+        run_or_load(p, int(d), &st.runs[d], what.str());
+      });
   run_all(tasks, jobs);
   std::vector<Row> rows;
   for (int r = 0; r < replicas; ++r) {  // each replica against the mean of the others
@@ -332,7 +364,19 @@ int main(int argc, char** argv) {
   std::vector<const bench::ProtocolResult*> all;
   for (const auto& r : reps) all.push_back(&r);
   const Reference ref = mean_of(all);
-  for (const Setting& st : sweep)
-    rows.push_back({st.dt_s, st.speedup, st.run.wall_s, st.run.stable, errors(st.run, ref), false});
+  for (const Setting& st : sweep) {  // the worst draw of each statistic, the mean wall time
+    Row row{st.dt_s, st.speedup, 0.0, true, Errors{0, 0, 0, 0}, false, int(st.runs.size())};
+    for (const bench::ProtocolResult& run : st.runs) {
+      row.wall_s += run.wall_s / double(st.runs.size());
+      row.stable = row.stable && run.stable;
+      const Errors e = errors(run, ref);
+      row.err.curve = std::max(row.err.curve, e.curve);
+      row.err.flow = std::max(row.err.flow, e.flow);
+      row.err.shape = std::max(row.err.shape, e.shape);
+      row.err.d2min = std::max(row.err.d2min, e.d2min);
+    }
+    if (!row.stable) row.err = Errors{};
+    rows.push_back(row);
+  }
   return write_outputs(rows, n, strain, out);
 }

@@ -26,6 +26,8 @@ pillar_add_test(tst_sleeping fast)
 pillar_add_test(tst_step_choice fast)
 target_include_directories(tst_step_choice PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)  # a private class
 pillar_add_test(tst_trajectory fast)
+pillar_add_test(tst_protocol_result_file fast)
+target_include_directories(tst_protocol_result_file PRIVATE bench)  # bench_work_precision's cache of runs
 pillar_add_test(tst_watchdog fast)
 pillar_add_test(tst_stability slow)
 pillar_add_test(tst_cli fast)

@@ -64,7 +64,8 @@ int main(int argc, char** argv) {
   p.n_grains = parser.value("n").toInt();
   p.seed = parser.value("seed").toULongLong();
   // Defaults: the fastest setting whose error bench_work_precision found within the noise floor
-  // of the study's own settings (model.md §5), or within 2 % if none is; S = 100 without a table.
+  // of the study's own settings (model.md §5), or the next tier if none is (WorkPrecisionTable::
+  // default_setting: 2 x the floor, 2 %, 5 %); S = 100 without a table.
   p.bar_speedup = 100;
   if (const auto best = sim::WorkPrecisionTable::builtin().default_setting()) {
     p.bar_speedup = best->speedup;

@@ -124,6 +124,11 @@ bool save_plot(const PlotSpec& spec, const QString& base, QString* error) {
   else
     plot.axisRect()->insetLayout()->setInsetAlignment(0, spec.legend_corner);
   plot.legend->setFont(QFont("DejaVu Sans", 10));
+  if (spec.legend_columns > 1) {
+    plot.legend->setFillOrder(QCPLayoutGrid::foColumnsFirst, false);
+    plot.legend->setWrap(spec.legend_columns);
+    plot.legend->setFillOrder(QCPLayoutGrid::foColumnsFirst, true);  // lays the entries out again
+  }
   plot.rescaleAxes();
   for (QCPAxis* axis : {plot.xAxis, plot.yAxis}) {  // a little air around the data
     const QCPRange r = axis->range();

@@ -1,6 +1,6 @@
 // What the approximate levers cost in accuracy, as bench_work_precision measured it on the
 // N = 1000 pillar (resources/work_precision.csv, built in): the GUI's default time step and bar
-// speed-up are its fastest setting within the noise floor (or within 1.5 x of it, or 2 %, or 5 %,
+// speed-up are its fastest setting within the noise floor (or within 2 x of it, or 2 %, or 5 %,
 // when no setting is within the floor), and the parameter panel shows the estimated error of the
 // settings typed.
 #pragma once
@@ -28,11 +28,13 @@ class WorkPrecisionTable {
   const std::vector<WorkPrecisionRow>& rows() const { return rows_; }
   // The fastest stable setting with every statistic within `multiple` times its noise floor.
   std::optional<WorkPrecisionRow> fastest_within_noise(double multiple = 1.0) const;
-  // Why 1.5 is the next tier: the floor is the largest error of only 3 or 4 replicas, and one
-  // run scatters about their mean as much as a replica does; in the run to strain 0.2 even
-  // dt = 4e-5 s at S = 1 came out at 1.27 x the floor. Within 1.5 x these replicas cannot tell
-  // a setting from the study's own.
-  static constexpr double kNearNoiseMultiple = 1.5;
+  // Why 2 is the next tier: in session 10's table (cheap settings run three times, each row its
+  // worst run) no setting is within the floor, not even S = 2: the study's own replicas agree
+  // with one another more closely than any run with another dt or S. Within 2 x the floor the
+  // worst runs miss the mean D2min by up to about 10 % and the flow stress by up to 3 %, and the
+  // fastest of them needs under 1 % of the reference's time, which is what an interactive default
+  // needs. (Until session 10 this was 1.5, for tables of single runs.)
+  static constexpr double kNearNoiseMultiple = 2.0;
   // The fastest stable setting whose largest relative error is at most `fraction`.
   std::optional<WorkPrecisionRow> fastest_within(double fraction) const;
   // The app's default: the fastest within the noise floor, or if none is, the fastest within

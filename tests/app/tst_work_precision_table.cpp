@@ -59,20 +59,21 @@ class TstWorkPrecisionTable : public QObject {
     QVERIFY(why.contains("2 %"));
   }
 
-  // With nothing within the floor, a setting within 1.5 x of it comes before a faster one that is
-  // within 2 % but far outside the floor, and before a faster one at 2 x the floor.
+  // With nothing within the floor, the fastest setting within 2 x of it comes before a faster one
+  // that is within 2 % but 2.5 x outside the floor, and before a slower one nearer the floor.
   void defaultPrefersNearTheNoiseFloor() {
     const QString near = QString(kHeader) +
                          "1e-05,1,100,1,1,0.04,1,0.04,1,0.04,1,0.04,1,0.04,1,replica\n"
                          "8e-05,100,3,0.03,1,0.05,1.27,0.01,0.5,0.01,0.5,0.01,0.5,0.05,1.27,sweep\n"
-                         "8e-05,1000,1,0.01,1,0.08,2,0.08,2,0.08,2,0.08,2,0.08,2,sweep\n"
-                         "1e-05,1000,2,0.02,1,0.015,1.6,0.01,1.6,0.01,1.6,0.01,1.6,0.015,1.6,sweep\n";
+                         "4e-05,30,2,0.02,1,0.05,1.9,0.01,0.5,0.01,0.5,0.09,1.9,0.09,1.9,sweep\n"
+                         "8e-05,1000,1,0.01,1,0.08,2.5,0.08,2.5,0.08,2.5,0.08,2.5,0.08,2.5,sweep\n"
+                         "1e-05,1000,1.5,0.015,1,0.015,2.5,0.01,2.5,0.01,2.5,0.01,2.5,0.015,2.5,sweep\n";
     const auto t = sim::WorkPrecisionTable::parse(near);
     QVERIFY(!t.fastest_within_noise());
     QString why;
     const auto d = t.default_setting(&why);
-    QVERIFY(d && d->dt_s == 8e-5 && d->speedup == 100.0);
-    QVERIFY2(why.contains("1.5 x"), qPrintable(why));
+    QVERIFY(d && d->dt_s == 4e-5 && d->speedup == 30.0);
+    QVERIFY2(why.contains("2 x"), qPrintable(why));
   }
 
   // Since session 10 a cheap setting runs several times (the `draws` column); its errors are the

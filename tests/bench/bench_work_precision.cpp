@@ -24,7 +24,7 @@
 // --cache DIR (default <out>_runs): every run's statistics are kept there, one file per run, and
 // a run whose file is there is not made again. So new settings can be swept later against the same
 // replicas. Delete the directory after a change to the model or to the statistics.
-// --draws K: a setting that costs at most a tenth of the reference (dt S >= 10 dt_study) runs K
+// --draws K: a setting that costs at most a fifth of the reference (dt S >= 5 dt_study) runs K
 // times, from the packings of replicas 0 .. K-1; its row has the largest error of its draws for
 // each statistic and their mean wall time, so it counts as within the floor only if every draw is.
 // A single run of a setting is one draw of its scatter: with one draw, a setting near the floor
@@ -158,6 +158,7 @@ int write_outputs(const std::vector<Row>& rows, int n, double strain, const std:
   std::cout << header;
   const Row* fastest_floor = nullptr;
   const Row* fastest_2pc = nullptr;
+  const Row* fastest_2x = nullptr;  // the app's fallback when no setting is within the floor
   for (const Row& r : rows) {
     const Errors& e = r.err;
     const double worst_x = std::max({x_noise(e.curve, floor.curve), x_noise(e.flow, floor.flow),
@@ -172,6 +173,7 @@ int write_outputs(const std::vector<Row>& rows, int n, double strain, const std:
     std::cout << line;
     if (r.replica || !r.stable) continue;
     if (worst_x <= 1.0 && (!fastest_floor || r.wall_s < fastest_floor->wall_s)) fastest_floor = &r;
+    if (worst_x <= 2.0 && (!fastest_2x || r.wall_s < fastest_2x->wall_s)) fastest_2x = &r;
     if (e.largest() <= 0.02 && (!fastest_2pc || r.wall_s < fastest_2pc->wall_s)) fastest_2pc = &r;
   }
   // A setting in a word (the plot's notes), and with its share of the reference's time (stdout).
@@ -191,39 +193,54 @@ int write_outputs(const std::vector<Row>& rows, int n, double strain, const std:
   std::cout << "# noise floor (relative): curve " << floor.curve << ", flow " << floor.flow << ", shape "
             << floor.shape << ", d2min " << floor.d2min << "\n";
   std::cout << "# fastest within the noise floor: " << describe(fastest_floor) << "\n";
+  std::cout << "# fastest within 2 x the noise floor: " << describe(fastest_2x) << "\n";
   std::cout << "# fastest within 2 %: " << describe(fastest_2pc) << "\n";
 
+  // The error axis is the largest multiple of a statistic's noise floor, the figure the choice
+  // of settings rests on (the relative errors are in the table): the replicas lie at or below 1.
   report::PlotSpec plot("Work-precision, N = " + QString::number(n) + ", strain 0 to " + QString::number(strain),
-                        "wall time [s]", "largest relative error", true, true);
+                        "wall time [s]", "largest error / its noise floor", true, true);
+  const auto worst_x = [&](const Errors& e) {
+    return std::max({x_noise(e.curve, floor.curve), x_noise(e.flow, floor.flow), x_noise(e.shape, floor.shape),
+                     x_noise(e.d2min, floor.d2min)});
+  };
+  // Okabe-Ito without its black (the replicas' colour), and two more, so that nine speed-ups
+  // each have their own colour.
+  const QColor colours[] = {QColor(0, 114, 178),  QColor(213, 94, 0),   QColor(0, 158, 115),
+                            QColor(204, 121, 167), QColor(230, 159, 0), QColor(86, 180, 233),
+                            QColor(200, 190, 40),  QColor(136, 34, 85), QColor(120, 120, 120)};
   for (size_t k = 0; k < speedups.size(); ++k) {
     std::vector<double> x, y;
     for (const Row& r : rows)
-      if (!r.replica && r.stable && r.speedup == speedups[k] && r.err.largest() > 0) {
+      if (!r.replica && r.stable && r.speedup == speedups[k] && worst_x(r.err) > 0) {
         x.push_back(r.wall_s);
-        y.push_back(r.err.largest());
+        y.push_back(worst_x(r.err));
       }
+    const QColor colour = colours[k % 9];
     plot.series.emplace_back("S = " + QString::number(speedups[k]) + " (dt up the line)", x, y,
-                             report::Series::Line, report::palette(int(k)), 1.5);
-    plot.series.emplace_back("", x, y, report::Series::Points, report::palette(int(k)), 7);
+                             report::Series::Line, colour, 1.5);
+    plot.series.emplace_back("", x, y, report::Series::Points, colour, 7);
   }
   std::vector<double> rx, ry;
   for (const Row& r : rows)
     if (r.replica) {
       rx.push_back(r.wall_s);
-      ry.push_back(r.err.largest());
+      ry.push_back(worst_x(r.err));
     }
   plot.series.emplace_back("replicas of the reference (noise)", rx, ry, report::Series::Points, QColor(0, 0, 0), 9);
-  double lo = 1e30, hi = 0;  // the 2 % line across the runs that finished
+  double lo = 1e30, hi = 0;  // the floor's line across the runs that finished
   for (const Row& r : rows) {
     if (!r.stable) continue;
     lo = std::min(lo, r.wall_s);
     hi = std::max(hi, r.wall_s);
   }
-  plot.series.emplace_back("2 %", std::vector<double>{lo, hi}, std::vector<double>{0.02, 0.02},
-                           report::Series::Line, QColor(150, 150, 150), 1.0);
-  // Errors fall to the right (slower runs), so the lower left is free for the legend.
+  plot.series.emplace_back("the noise floor", std::vector<double>{lo, hi}, std::vector<double>{1.0, 1.0},
+                           report::Series::Line, QColor(0, 0, 0), 1.0);
+  // Faster runs lie higher; below the floor there are only the replicas, at the right.
   plot.legend_corner = Qt::AlignBottom | Qt::AlignLeft;
+  plot.legend_columns = 2;
   plot.notes << QString::fromStdString("fastest within the noise floor: " + brief(fastest_floor))
+             << QString::fromStdString("fastest within 2 x the noise floor: " + brief(fastest_2x))
              << QString::fromStdString("fastest within 2 %: " + brief(fastest_2pc));
   QString error;
   if (!report::save_plot(plot, QString::fromStdString(out), &error)) {
@@ -333,7 +350,7 @@ int main(int argc, char** argv) {
   for (double s : speedups)
     for (double dt : dts) {
       if (s == 1 && dt == study.dt_s) continue;  // not the reference itself
-      const bool cheap = dt * s >= 10 * study.dt_s * (1 - 1e-9);
+      const bool cheap = dt * s >= 5 * study.dt_s * (1 - 1e-9);
       sweep.push_back({dt, s, std::vector<bench::ProtocolResult>(size_t(cheap ? draws : 1))});
     }
   // Longest first (steps ~ 1 / (dt S)), so that the last runs to start are short.

@@ -10,6 +10,7 @@
 #include "mp4_writer.h"
 #include "pillar/trajectory.h"
 #include "pillar/units.h"
+#include "work_precision_table.h"
 
 namespace sim {
 
@@ -114,7 +115,16 @@ void SimWorker::start_run(const pillar::Params& p) {
   timeline_cap_ = std::clamp<size_t>(size_t(4e8 / (200.0 * p.n_grains)), 20, 300);
   record_frame();
   emit run_reset(world_->width0_m() / p.diameter_large_m, world_->height0_m() / p.diameter_large_m);
-  for (const std::string& w : pillar::warnings(p)) emit message(QString::fromStdString("warning: " + w));
+  const QString measured = sim::WorkPrecisionTable::builtin().measured_note(p.dt_s, p.bar_speedup);
+  for (const std::string& w : pillar::warnings(p)) {
+    // The status bar has one line: where the error was measured, that is what the user needs.
+    if (w.rfind("quasistatic", 0) == 0 && !measured.isEmpty())
+      emit message(QString("warning: not quasistatic (2 k_n v dt / (m g mu) = %1, above 0.05); %2")
+                       .arg(p.quasistatic_ratio(), 0, 'g', 2)
+                       .arg(measured));
+    else
+      emit message(QString::fromStdString("warning: " + w));
+  }
 }
 
 void SimWorker::record_frame() {

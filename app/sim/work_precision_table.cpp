@@ -123,4 +123,12 @@ QString WorkPrecisionTable::describe(double dt_s, double speedup) const {
       .arg(worst);
 }
 
+QString WorkPrecisionTable::measured_note(double dt_s, double speedup) const {
+  const auto e = estimate(dt_s, speedup);
+  if (!e || !e->exact || e->row.replica || !e->row.stable || !(e->row.largest_err <= 1.0)) return {};
+  return QString("measured at these settings: %1 % error at worst, %2 x the noise floor (Parameters panel)")
+      .arg(100 * e->row.largest_err, 0, 'g', 2)
+      .arg(e->row.largest_x_noise, 0, 'g', 2);
+}
+
 }  // namespace sim

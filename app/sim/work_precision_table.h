@@ -48,6 +48,9 @@ class WorkPrecisionTable {
   std::optional<Estimate> estimate(double dt_s, double speedup) const;
   // One line for the parameter panel.
   QString describe(double dt_s, double speedup) const;
+  // For the quasistatic warning, which the app's own default sets off: the error measured at
+  // exactly these settings, or empty when they were not measured (or are the reference).
+  QString measured_note(double dt_s, double speedup) const;
 
  private:
   std::vector<WorkPrecisionRow> rows_;

@@ -91,6 +91,16 @@ class TstWorkPrecisionTable : public QObject {
     QCOMPARE(sim::WorkPrecisionTable::parse(sample()).rows()[1].draws, 1);
   }
 
+  // The quasistatic warning gets the measured error only for a setting measured exactly.
+  void measuredNoteOnlyForMeasuredSettings() {
+    const auto t = sim::WorkPrecisionTable::parse(sample());
+    QVERIFY2(t.measured_note(4e-5, 10).contains("5 % error"), qPrintable(t.measured_note(4e-5, 10)));
+    QVERIFY(t.measured_note(4e-5, 10).contains("3 x the noise floor"));
+    QVERIFY(t.measured_note(3.5e-5, 12).isEmpty());   // only near a measured one
+    QVERIFY(t.measured_note(1e-5, 1).isEmpty());      // the reference
+    QVERIFY(t.measured_note(0.00027, 1000).isEmpty());  // unstable
+  }
+
   // The table built into the app is bench_work_precision's output and names a default.
   void theBuiltInTableHasADefault() {
     const auto& t = sim::WorkPrecisionTable::builtin();

@@ -26,11 +26,13 @@ class TstCrashSafety : public QObject {
                            "--speedup", "5", "--quiet", "--out", out});  // ~4 s: most kills land mid-run
       QVERIFY(p.waitForStarted());
       QTest::qWait(300 + int(rng.uniform() * 2500));
-      if (p.state() == QProcess::Running) {
-        ::kill(pid_t(p.processId()), SIGKILL);
-        ++killed_mid_run;
-      }
+      const bool killed = p.state() == QProcess::Running;
+      if (killed) ::kill(pid_t(p.processId()), SIGKILL);
       p.waitForFinished(60000);
+      // On a loaded machine a kill can land before the run has made its file (it loads the
+      // packing first): then there is nothing to read, and nothing was lost.
+      if (killed && !QFile::exists(out)) continue;
+      if (killed) ++killed_mid_run;
       std::int64_t frames = 0;
       try {
         pillar::TrajectoryReader in(out.toStdString());
@@ -44,7 +46,7 @@ class TstCrashSafety : public QObject {
       QVERIFY2(res.exit_code == 0, qPrintable(res.err));
       QVERIFY(pillar::TrajectoryReader(out.toStdString()).frame_count() > frames);
     }
-    qInfo("%d of 12 runs were killed while running", killed_mid_run);
+    qInfo("%d of 12 runs were killed while running, after making their file", killed_mid_run);
     QVERIFY(killed_mid_run >= 6);
   }
 };

@@ -150,6 +150,10 @@ int write_outputs(const std::vector<Row>& rows, int n, double strain, const std:
     if (!r.replica && std::find(speedups.begin(), speedups.end(), r.speedup) == speedups.end())
       speedups.push_back(r.speedup);
   const auto x_noise = [&](double v, double f) { return f > 0 ? v / f : NAN; };
+  const auto worst_x = [&](const Errors& e) {  // the largest multiple of a statistic's floor
+    return std::max({x_noise(e.curve, floor.curve), x_noise(e.flow, floor.flow), x_noise(e.shape, floor.shape),
+                     x_noise(e.d2min, floor.d2min)});
+  };
   std::ofstream csv(out + ".csv");
   const char* header =
       "dt_s,speedup,wall_s,wall_over_reference,stable,curve_err,curve_x_noise,flow_err,flow_x_noise,"
@@ -161,19 +165,18 @@ int write_outputs(const std::vector<Row>& rows, int n, double strain, const std:
   const Row* fastest_2x = nullptr;  // the app's fallback when no setting is within the floor
   for (const Row& r : rows) {
     const Errors& e = r.err;
-    const double worst_x = std::max({x_noise(e.curve, floor.curve), x_noise(e.flow, floor.flow),
-                                     x_noise(e.shape, floor.shape), x_noise(e.d2min, floor.d2min)});
+    const double worst = worst_x(e);
     char line[512];
     std::snprintf(line, sizeof line, "%.4g,%g,%.4g,%.4g,%d,%.4g,%.3g,%.4g,%.3g,%.4g,%.3g,%.4g,%.3g,%.4g,%.3g,%s,%d\n",
                   r.dt_s, r.speedup, r.wall_s, r.wall_s / reference_wall, r.stable ? 1 : 0, e.curve,
                   x_noise(e.curve, floor.curve), e.flow, x_noise(e.flow, floor.flow), e.shape,
-                  x_noise(e.shape, floor.shape), e.d2min, x_noise(e.d2min, floor.d2min), e.largest(), worst_x,
+                  x_noise(e.shape, floor.shape), e.d2min, x_noise(e.d2min, floor.d2min), e.largest(), worst,
                   r.replica ? "replica" : "sweep", r.draws);
     csv << line;
     std::cout << line;
     if (r.replica || !r.stable) continue;
-    if (worst_x <= 1.0 && (!fastest_floor || r.wall_s < fastest_floor->wall_s)) fastest_floor = &r;
-    if (worst_x <= 2.0 && (!fastest_2x || r.wall_s < fastest_2x->wall_s)) fastest_2x = &r;
+    if (worst <= 1.0 && (!fastest_floor || r.wall_s < fastest_floor->wall_s)) fastest_floor = &r;
+    if (worst <= 2.0 && (!fastest_2x || r.wall_s < fastest_2x->wall_s)) fastest_2x = &r;
     if (e.largest() <= 0.02 && (!fastest_2pc || r.wall_s < fastest_2pc->wall_s)) fastest_2pc = &r;
   }
   // A setting in a word (the plot's notes), and with its share of the reference's time (stdout).
@@ -200,10 +203,6 @@ int write_outputs(const std::vector<Row>& rows, int n, double strain, const std:
   // of settings rests on (the relative errors are in the table): the replicas lie at or below 1.
   report::PlotSpec plot("Work-precision, N = " + QString::number(n) + ", strain 0 to " + QString::number(strain),
                         "wall time [s]", "largest error / its noise floor", true, true);
-  const auto worst_x = [&](const Errors& e) {
-    return std::max({x_noise(e.curve, floor.curve), x_noise(e.flow, floor.flow), x_noise(e.shape, floor.shape),
-                     x_noise(e.d2min, floor.d2min)});
-  };
   // Okabe-Ito without its black (the replicas' colour), and two more, so that nine speed-ups
   // each have their own colour.
   const QColor colours[] = {QColor(0, 114, 178),  QColor(213, 94, 0),   QColor(0, 158, 115),

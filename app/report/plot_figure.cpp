@@ -119,10 +119,16 @@ bool save_plot(const PlotSpec& spec, const QString& base, QString* error) {
     ++k;
   }
   plot.legend->setVisible(legend);
-  if (spec.equal_aspect)  // outlines run along the sides: keep the legend out of their way
+  if (spec.legend_below && legend) {  // a row of its own under the axis rect, as small as it can be
+    plot.axisRect()->insetLayout()->take(plot.legend);
+    const int row = plot.plotLayout()->rowCount();
+    plot.plotLayout()->addElement(row, 0, plot.legend);
+    plot.plotLayout()->setRowStretchFactor(row, 0.001);
+  } else if (spec.equal_aspect) {  // outlines run along the sides: keep the legend out of their way
     plot.axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignBottom | Qt::AlignHCenter);
-  else
+  } else {
     plot.axisRect()->insetLayout()->setInsetAlignment(0, spec.legend_corner);
+  }
   plot.legend->setFont(QFont("DejaVu Sans", 10));
   if (spec.legend_columns > 1) {
     plot.legend->setFillOrder(QCPLayoutGrid::foColumnsFirst, false);

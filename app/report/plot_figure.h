@@ -33,6 +33,7 @@ struct PlotSpec {
   bool equal_aspect = false;  // same scale on both axes (pillar boundaries)
   Qt::Alignment legend_corner = Qt::AlignTop | Qt::AlignRight;  // where the data leave room
   int legend_columns = 1;     // more: entries fill rows of this many, for a long legend in a low corner
+  bool legend_below = false;  // under the axes instead of in a corner: for data that leave no corner free
   std::vector<Series> series;
   QStringList notes;          // lines of text in the upper left corner
 };

@@ -21,6 +21,7 @@ WorkPrecisionTable WorkPrecisionTable::parse(const QString& csv_text) {
             stable = header.indexOf("stable"), err = header.indexOf("largest_err"),
             noise = header.indexOf("largest_x_noise"), kind = header.indexOf("kind");
   const int draws = header.indexOf("draws");  // since session 10; older tables ran each setting once
+  const int rule = header.indexOf("draw_rule");  // since session 11; before, rows were the worst draw
   if (std::min({dt, s, ratio, stable, err, noise, kind}) < 0) return t;
   for (int k = 1; k < lines.size(); ++k) {
     if (lines[k].startsWith('#')) continue;
@@ -36,6 +37,7 @@ WorkPrecisionTable WorkPrecisionTable::parse(const QString& csv_text) {
     r.largest_x_noise = f[noise].toDouble();
     r.replica = f[kind] == "replica";
     if (draws >= 0) r.draws = std::max(1, f[draws].toInt());
+    r.errors_of_mean = rule >= 0 && f[rule] == "mean";
     if (!(ok[0] && ok[1] && ok[2] && ok[3])) return {};
     t.rows_.push_back(r);
   }
@@ -114,13 +116,14 @@ QString WorkPrecisionTable::describe(double dt_s, double speedup) const {
   if (r.replica) return QString("the study's dt and bar speed: the reference itself (%1)").arg(where);
   if (!r.stable) return QString("estimated: unstable, the watchdog stopped this setting (%1)").arg(where);
   if (!(r.largest_err <= 1.0)) return QString("estimated: unusable, the measured error was above 100 % (%1)").arg(where);
-  const QString worst = r.draws > 1 ? QString(", the worst of %1 runs").arg(r.draws) : QString();
+  const QString draws = r.draws > 1 ? QString(r.errors_of_mean ? ", the mean of %1 runs" : ", the worst of %1 runs").arg(r.draws)
+                                    : QString();
   return QString("estimated error against the study's dt and v_c: %1 % (%2 x the noise floor%5), run time x %3 (%4)")
       .arg(100 * r.largest_err, 0, 'g', 2)
       .arg(r.largest_x_noise, 0, 'g', 2)
       .arg(r.wall_over_reference, 0, 'g', 2)
       .arg(where)
-      .arg(worst);
+      .arg(draws);
 }
 
 QString WorkPrecisionTable::measured_note(double dt_s, double speedup) const {

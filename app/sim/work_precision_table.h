@@ -15,7 +15,9 @@ struct WorkPrecisionRow {
   double largest_err = 0;      // the largest relative error of the four statistics
   double largest_x_noise = 0;  // the same as a multiple of each statistic's noise floor
   bool stable = true, replica = false;
-  int draws = 1;  // runs of this setting from different replicas' packings; the errors are the worst
+  int draws = 1;  // runs of this setting from different replicas' packings
+  // How the draws made the errors: those of their mean (since session 11), or the worst draw's.
+  bool errors_of_mean = false;
 };
 
 class WorkPrecisionTable {
@@ -29,11 +31,11 @@ class WorkPrecisionTable {
   // The fastest stable setting with every statistic within `multiple` times its noise floor.
   std::optional<WorkPrecisionRow> fastest_within_noise(double multiple = 1.0) const;
   // Why 2 is the next tier: in session 10's table (cheap settings run three times, each row its
-  // worst run) no setting is within the floor, not even S = 2: the study's own replicas agree
-  // with one another more closely than any run with another dt or S. Within 2 x the floor the
-  // worst runs miss the mean D2min by up to about 10 % and the flow stress by up to 3 %, and the
-  // fastest of them needs under 1 % of the reference's time, which is what an interactive default
-  // needs. (Until session 10 this was 1.5, for tables of single runs.)
+  // worst run) no setting was within the floor, and within 2 x of it the worst runs missed the
+  // mean D2min by up to about 10 % and the flow stress by up to 3 %, at under 1 % of the
+  // reference's time, which is what an interactive default needs. (Until session 10 this was
+  // 1.5, for tables of single runs.) Since session 11 a row is the mean of its runs, and the
+  // fastest setting within the floor itself is the default; this tier is the fallback.
   static constexpr double kNearNoiseMultiple = 2.0;
   // The fastest stable setting whose largest relative error is at most `fraction`.
   std::optional<WorkPrecisionRow> fastest_within(double fraction) const;

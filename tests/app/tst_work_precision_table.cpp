@@ -76,8 +76,9 @@ class TstWorkPrecisionTable : public QObject {
     QVERIFY2(why.contains("2 x"), qPrintable(why));
   }
 
-  // Since session 10 a cheap setting runs several times (the `draws` column); its errors are the
-  // worst draw's, and the estimate says so. Tables without the column read as one draw each.
+  // Since session 10 a cheap setting runs several times (the `draws` column); in session 10's
+  // tables its errors are the worst draw's, and the estimate says so. Tables without the column
+  // read as one draw each.
   void drawsAreReadAndNamed() {
     const QString header = QString(kHeader).trimmed() + ",draws\n";
     const QString text = header + "1e-05,1,100,1,1,0.04,1,0.04,1,0.04,1,0.04,1,0.04,1,replica,1\n"
@@ -89,6 +90,24 @@ class TstWorkPrecisionTable : public QObject {
     QVERIFY2(t.describe(2e-5, 30).contains("worst of 3 runs"), qPrintable(t.describe(2e-5, 30)));
     QVERIFY(!t.describe(1e-5, 1).contains("worst"));
     QCOMPARE(sim::WorkPrecisionTable::parse(sample()).rows()[1].draws, 1);
+  }
+
+  // Since session 11 the `draw_rule` column says how the draws made the errors: "mean" (the
+  // errors of their mean statistics) or "worst"; a table without it is session 10's, worst.
+  void drawRuleIsReadAndNamed() {
+    const QString header = QString(kHeader).trimmed() + ",draws,draw_rule\n";
+    const QString text = header + "1e-05,1,100,1,1,0.04,1,0.04,1,0.04,1,0.04,1,0.04,1,replica,1,mean\n"
+                                  "2e-05,30,2,0.02,1,0.03,0.8,0.01,0.5,0.01,0.5,0.01,0.5,0.03,0.8,sweep,3,mean\n"
+                                  "4e-05,30,1,0.01,1,0.03,0.8,0.01,0.5,0.01,0.5,0.01,0.5,0.03,0.8,sweep,3,worst\n";
+    const auto t = sim::WorkPrecisionTable::parse(text);
+    QCOMPARE(int(t.rows().size()), 3);
+    QVERIFY(t.rows()[1].errors_of_mean);
+    QVERIFY(!t.rows()[2].errors_of_mean);
+    QVERIFY2(t.describe(2e-5, 30).contains("the mean of 3 runs"), qPrintable(t.describe(2e-5, 30)));
+    QVERIFY2(t.describe(4e-5, 30).contains("the worst of 3 runs"), qPrintable(t.describe(4e-5, 30)));
+    const QString session10 = QString(kHeader).trimmed() + ",draws\n" +
+                              "2e-05,30,2,0.02,1,0.03,0.8,0.01,0.5,0.01,0.5,0.01,0.5,0.03,0.8,sweep,3\n";
+    QVERIFY(!sim::WorkPrecisionTable::parse(session10).rows()[0].errors_of_mean);
   }
 
   // The quasistatic warning gets the measured error only for a setting measured exactly.

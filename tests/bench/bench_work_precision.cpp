@@ -25,10 +25,16 @@
 // a run whose file is there is not made again. So new settings can be swept later against the same
 // replicas. Delete the directory after a change to the model or to the statistics.
 // --draws K: a setting that costs at most a fifth of the reference (dt S >= 5 dt_study) runs K
-// times, from the packings of replicas 0 .. K-1; its row has the largest error of its draws for
-// each statistic and their mean wall time, so it counts as within the floor only if every draw is.
-// A single run of a setting is one draw of its scatter: with one draw, a setting near the floor
-// lands on either side of it by chance.
+// times, from the packings of replicas 0 .. K-1, and its row gives their mean wall time.
+// --draw-rule mean|worst: how the draws make the row's errors. mean (the default, since session
+// 11): the errors of the draws' mean statistics (curve bin by bin, edges slab by slab), the
+// setting's own statistics with the scatter of one run averaged down. worst: for each statistic
+// the largest error of any draw, so a row is within the floor only if every draw is (session
+// 10). A setting no different from the reference would rarely pass that: the floor is the
+// largest of the replicas' errors, and the worst of K draws in four statistics at once lies
+// above it more often than not. The run prints this for both rules, measured on the replicas
+// themselves ("the rule on the reference itself"); a single draw lands on either side of the
+// floor by chance.
 #include <QApplication>
 
 #include <atomic>
@@ -82,9 +88,9 @@ Reference mean_of(const std::vector<const bench::ProtocolResult*>& runs) {
   return ref;
 }
 
-Errors errors(const bench::ProtocolResult& run, const Reference& ref) {
+// The errors of a run, or of the mean of several (a Reference too), against a reference.
+Errors errors(const Reference& run, const Reference& ref) {
   Errors e;
-  if (!run.stable) return e;
   double sum = 0;
   int count = 0;
   for (size_t b = 0; b < ref.stress_bins.size() && b < run.stress_bins.size(); ++b) {
@@ -97,15 +103,87 @@ Errors errors(const bench::ProtocolResult& run, const Reference& ref) {
   e.flow = std::abs(run.flow_stress - ref.flow_stress) / ref.flow_stress;
   sum = 0;
   count = 0;
-  const auto& b = run.boundary;
-  for (size_t s = 0; s < ref.left.size() && s < b.left_over_W0.size(); ++s) {
-    const double dl = b.left_over_W0[s] - ref.left[s], dr = b.right_over_W0[s] - ref.right[s];
+  for (size_t s = 0; s < ref.left.size() && s < run.left.size(); ++s) {
+    const double dl = run.left[s] - ref.left[s], dr = run.right[s] - ref.right[s];
     sum += 0.5 * (dl * dl + dr * dr);
     ++count;
   }
   e.shape = count > 0 ? std::sqrt(sum / count) : NAN;
   e.d2min = std::abs(run.mean_d2min_R2 - ref.mean_d2min_R2) / ref.mean_d2min_R2;
   return e;
+}
+
+Errors errors(const bench::ProtocolResult& run, const Reference& ref) {
+  return run.stable ? errors(mean_of({&run}), ref) : Errors{};
+}
+
+Errors largest_of(const Errors& a, const Errors& b) {
+  return {std::max(a.curve, b.curve), std::max(a.flow, b.flow), std::max(a.shape, b.shape), std::max(a.d2min, b.d2min)};
+}
+
+// How a setting's K draws make its row: the error of their mean (the setting's own statistics,
+// with the scatter of one run averaged down), or the largest error of any one draw.
+enum class DrawRule { Mean, Worst };
+
+Errors setting_errors(const std::vector<const bench::ProtocolResult*>& draws, const Reference& ref, DrawRule rule) {
+  if (rule == DrawRule::Mean) return errors(mean_of(draws), ref);
+  Errors worst{0, 0, 0, 0};
+  for (const auto* run : draws) worst = largest_of(worst, errors(*run, ref));
+  return worst;
+}
+
+// Each replica's errors against the mean of the others.
+std::vector<Errors> leave_one_out(const std::vector<const bench::ProtocolResult*>& replicas) {
+  std::vector<Errors> out;
+  for (const auto* r : replicas) {
+    std::vector<const bench::ProtocolResult*> others;
+    for (const auto* o : replicas)
+      if (o != r) others.push_back(o);
+    out.push_back(errors(*r, mean_of(others)));
+  }
+  return out;
+}
+
+// The noise floor of each statistic: the largest leave-one-out error of the replicas.
+Errors floor_of(const std::vector<const bench::ProtocolResult*>& replicas) {
+  Errors floor{0, 0, 0, 0};
+  for (const Errors& e : leave_one_out(replicas)) floor = largest_of(floor, e);
+  return floor;
+}
+
+// How strict "within the floor" is, measured on the reference itself. Each set of k replicas
+// plays a setting of k draws (its row made by `rule`), and the other replicas play the
+// reference: their mean, and their floor. Prints, over all such sets, how many are within that
+// floor in each statistic and in all four: a setting no different from the reference passes
+// about that often.
+void print_self_test(const std::vector<bench::ProtocolResult>& reps, int k, DrawRule rule) {
+  const int r_count = int(reps.size());
+  if (k < 1 || r_count - k < 3) return;
+  int sets = 0, all_four = 0;
+  int within[4] = {0, 0, 0, 0};
+  std::vector<int> pick(static_cast<size_t>(k));
+  std::iota(pick.begin(), pick.end(), 0);
+  while (true) {
+    std::vector<const bench::ProtocolResult*> picked, rest;
+    for (int q = 0; q < r_count; ++q)
+      (std::find(pick.begin(), pick.end(), q) == pick.end() ? rest : picked).push_back(&reps[size_t(q)]);
+    const Errors floor = floor_of(rest), e = setting_errors(picked, mean_of(rest), rule);
+    const bool in[4] = {e.curve <= floor.curve, e.flow <= floor.flow, e.shape <= floor.shape, e.d2min <= floor.d2min};
+    for (int s = 0; s < 4; ++s) within[s] += in[s];
+    all_four += in[0] && in[1] && in[2] && in[3];
+    ++sets;
+    int at = k - 1;  // the next set of k in lexicographic order
+    while (at >= 0 && pick[size_t(at)] == r_count - k + at) --at;
+    if (at < 0) break;
+    ++pick[size_t(at)];
+    for (int c = at + 1; c < k; ++c) pick[size_t(c)] = pick[size_t(c - 1)] + 1;
+  }
+  const auto percent = [&](int count) { return std::to_string(int(std::lround(100.0 * count / sets))) + " %"; };
+  std::cout << "# the rule on the reference itself: " << k << " replica(s) as the draws ("
+            << (rule == DrawRule::Mean ? "their mean" : "the worst of them") << ") against the other " << r_count - k
+            << ": within the floor in all four statistics in " << all_four << " of " << sets << " sets ("
+            << percent(all_four) << "); curve " << percent(within[0]) << ", flow " << percent(within[1])
+            << ", shape " << percent(within[2]) << ", d2min " << percent(within[3]) << "\n";
 }
 
 // Runs tasks[k]() for every k on `jobs` threads, in the order given, and waits for all.
@@ -126,6 +204,7 @@ struct Row {
   Errors err;
   bool replica;
   int draws = 1;
+  DrawRule rule = DrawRule::Mean;  // how the draws made the errors
 };
 
 // The CSV (also on stdout), the fastest settings and the plot, from the rows of every run. The
@@ -157,7 +236,7 @@ int write_outputs(const std::vector<Row>& rows, int n, double strain, const std:
   std::ofstream csv(out + ".csv");
   const char* header =
       "dt_s,speedup,wall_s,wall_over_reference,stable,curve_err,curve_x_noise,flow_err,flow_x_noise,"
-      "shape_err,shape_x_noise,d2min_err,d2min_x_noise,largest_err,largest_x_noise,kind,draws\n";
+      "shape_err,shape_x_noise,d2min_err,d2min_x_noise,largest_err,largest_x_noise,kind,draws,draw_rule\n";
   csv << header;
   std::cout << header;
   const Row* fastest_floor = nullptr;
@@ -167,11 +246,11 @@ int write_outputs(const std::vector<Row>& rows, int n, double strain, const std:
     const Errors& e = r.err;
     const double worst = worst_x(e);
     char line[512];
-    std::snprintf(line, sizeof line, "%.4g,%g,%.4g,%.4g,%d,%.4g,%.3g,%.4g,%.3g,%.4g,%.3g,%.4g,%.3g,%.4g,%.3g,%s,%d\n",
+    std::snprintf(line, sizeof line, "%.4g,%g,%.4g,%.4g,%d,%.4g,%.3g,%.4g,%.3g,%.4g,%.3g,%.4g,%.3g,%.4g,%.3g,%s,%d,%s\n",
                   r.dt_s, r.speedup, r.wall_s, r.wall_s / reference_wall, r.stable ? 1 : 0, e.curve,
                   x_noise(e.curve, floor.curve), e.flow, x_noise(e.flow, floor.flow), e.shape,
                   x_noise(e.shape, floor.shape), e.d2min, x_noise(e.d2min, floor.d2min), e.largest(), worst,
-                  r.replica ? "replica" : "sweep", r.draws);
+                  r.replica ? "replica" : "sweep", r.draws, r.rule == DrawRule::Mean ? "mean" : "worst");
     csv << line;
     std::cout << line;
     if (r.replica || !r.stable) continue;
@@ -182,9 +261,12 @@ int write_outputs(const std::vector<Row>& rows, int n, double strain, const std:
   // A setting in a word (the plot's notes), and with its share of the reference's time (stdout).
   auto brief = [&](const Row* r) {
     if (!r) return std::string("none of the settings");
-    char text[120];
-    std::snprintf(text, sizeof text, "dt = %g s, S = %g (%.1f s%s)", r->dt_s, r->speedup, r->wall_s,
-                  r->draws > 1 ? (", " + std::to_string(r->draws) + " draws").c_str() : "");
+    const std::string draws_text =
+        r->draws > 1 ? std::string(r->rule == DrawRule::Mean ? ", the mean of " : ", the worst of ") +
+                           std::to_string(r->draws) + " draws"
+                     : std::string();
+    char text[160];
+    std::snprintf(text, sizeof text, "dt = %g s, S = %g (%.1f s%s)", r->dt_s, r->speedup, r->wall_s, draws_text.c_str());
     return std::string(text);
   };
   auto describe = [&](const Row* r) {
@@ -235,9 +317,9 @@ int write_outputs(const std::vector<Row>& rows, int n, double strain, const std:
   }
   plot.series.emplace_back("the noise floor", std::vector<double>{lo, hi}, std::vector<double>{1.0, 1.0},
                            report::Series::Line, QColor(0, 0, 0), 1.0);
-  // Faster runs lie higher; below the floor there are only the replicas, at the right.
-  plot.legend_corner = Qt::AlignBottom | Qt::AlignLeft;
-  plot.legend_columns = 2;
+  // The runs fill the plot on both sides of the floor: the legend goes under it.
+  plot.legend_below = true;
+  plot.legend_columns = 3;
   plot.notes << QString::fromStdString("fastest within the noise floor: " + brief(fastest_floor))
              << QString::fromStdString("fastest within 2 x the noise floor: " + brief(fastest_2x))
              << QString::fromStdString("fastest within 2 %: " + brief(fastest_2pc));
@@ -263,8 +345,10 @@ std::vector<Row> read_rows(const std::string& file) {
     if (f.size() < 16) continue;
     auto num = [&](int k) { return std::strtod(f[k].c_str(), nullptr); };
     const int draws = f.size() > 16 ? std::max(1, std::atoi(f[16].c_str())) : 1;
+    // Tables before session 11 have no draw_rule: their rows were the worst draw.
+    const DrawRule rule = f.size() > 17 && f[17] == "mean" ? DrawRule::Mean : DrawRule::Worst;
     rows.push_back({num(0), num(1), num(2), num(4) != 0, Errors{num(5), num(7), num(9), num(11)}, f[15] == "replica",
-                    draws});
+                    draws, rule});
   }
   return rows;
 }
@@ -277,6 +361,7 @@ int main(int argc, char** argv) {
   int n = 1000, replicas = 3, threads = 0, jobs = 1, draws = 1;
   double strain = 0.2;
   std::string dir = "bench-packings", out = "work_precision", replot, cache;
+  DrawRule draw_rule = DrawRule::Mean;
   pillar::Params study;
   const double limit = study.dt_stability_limit_s();
   std::vector<double> dts;
@@ -298,6 +383,14 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(key, "--replot")) replot = value;
     else if (!std::strcmp(key, "--cache")) cache = value;
     else if (!std::strcmp(key, "--draws")) draws = std::max(1, std::atoi(value));
+    else if (!std::strcmp(key, "--draw-rule")) {
+      if (!std::strcmp(value, "mean")) draw_rule = DrawRule::Mean;
+      else if (!std::strcmp(value, "worst")) draw_rule = DrawRule::Worst;
+      else {
+        std::cerr << "--draw-rule takes mean or worst, not '" << value << "'\n";
+        return 2;
+      }
+    }
     else {
       std::cerr << "unknown option " << key << " (see the comment at the top of bench_work_precision.cpp)\n";
       return 2;
@@ -370,29 +463,26 @@ int main(int argc, char** argv) {
         run_or_load(p, int(d), &st.runs[d], what.str());
       });
   run_all(tasks, jobs);
-  std::vector<Row> rows;
-  for (int r = 0; r < replicas; ++r) {  // each replica against the mean of the others
-    std::vector<const bench::ProtocolResult*> others;
-    for (int q = 0; q < replicas; ++q)
-      if (q != r) others.push_back(&reps[q]);
-    rows.push_back({study.dt_s, 1.0, reps[r].wall_s, true, errors(reps[r], mean_of(others)), true});
-  }
   std::vector<const bench::ProtocolResult*> all;
   for (const auto& r : reps) all.push_back(&r);
+  std::vector<Row> rows;
+  const std::vector<Errors> replica_errors = leave_one_out(all);
+  for (int r = 0; r < replicas; ++r) rows.push_back({study.dt_s, 1.0, reps[r].wall_s, true, replica_errors[r], true});
   const Reference ref = mean_of(all);
-  for (const Setting& st : sweep) {  // the worst draw of each statistic, the mean wall time
-    Row row{st.dt_s, st.speedup, 0.0, true, Errors{0, 0, 0, 0}, false, int(st.runs.size())};
+  for (const Setting& st : sweep) {  // the errors by the draw rule, the mean wall time
+    Row row{st.dt_s, st.speedup, 0.0, true, Errors{}, false, int(st.runs.size()), draw_rule};
+    std::vector<const bench::ProtocolResult*> runs;
     for (const bench::ProtocolResult& run : st.runs) {
       row.wall_s += run.wall_s / double(st.runs.size());
       row.stable = row.stable && run.stable;
-      const Errors e = errors(run, ref);
-      row.err.curve = std::max(row.err.curve, e.curve);
-      row.err.flow = std::max(row.err.flow, e.flow);
-      row.err.shape = std::max(row.err.shape, e.shape);
-      row.err.d2min = std::max(row.err.d2min, e.d2min);
+      runs.push_back(&run);
     }
-    if (!row.stable) row.err = Errors{};
+    if (row.stable) row.err = setting_errors(runs, ref, draw_rule);
     rows.push_back(row);
   }
-  return write_outputs(rows, n, strain, out);
+  const int status = write_outputs(rows, n, strain, out);
+  print_self_test(reps, 1, DrawRule::Mean);  // one draw: its mean is its worst
+  if (draws > 1)
+    for (DrawRule rule : {DrawRule::Mean, DrawRule::Worst}) print_self_test(reps, draws, rule);
+  return status;
 }

@@ -119,8 +119,9 @@ void SimWorker::start_run(const pillar::Params& p) {
   for (const std::string& w : pillar::warnings(p)) {
     // The status bar has one line: where the error was measured, that is what the user needs.
     if (w.rfind("quasistatic", 0) == 0 && !measured.isEmpty())
-      emit message(QString("warning: not quasistatic (2 k_n v dt / (m g mu) = %1, above 0.05); %2")
+      emit message(QString("warning: not quasistatic (2 k_n v dt / (m g mu) = %1, above %2); %3")
                        .arg(p.quasistatic_ratio(), 0, 'g', 2)
+                       .arg(pillar::Params::kQuasistaticLimit)
                        .arg(measured));
     else
       emit message(QString::fromStdString("warning: " + w));

@@ -143,7 +143,9 @@ void ParameterPanel::revalidate() {
   }
   if (p) {
     const double q = p->quasistatic_ratio();
-    quasistatic_->setText(QString("quasistatic ratio 2 k_n v dt / (m g mu) = %1%2").arg(q, 0, 'g', 3).arg(q > 0.05 ? "  (above 0.05: not quasistatic)" : ""));
+    const double limit = pillar::Params::kQuasistaticLimit;
+    const QString over = q > limit ? QString("  (above %1: not quasistatic)").arg(limit) : QString();
+    quasistatic_->setText(QString("quasistatic ratio 2 k_n v dt / (m g mu) = %1%2").arg(q, 0, 'g', 3).arg(over));
     error_estimate_->setText(sim::WorkPrecisionTable::builtin().describe(p->dt_s, p->bar_speedup));
     const bool repack = p->n_grains != current_.n_grains || p->seed != current_.seed;
     packing_note_->setText(repack ? "N or the seed changed: Apply generates a new packing (progress in the status bar)." : "");

@@ -58,9 +58,9 @@ void validate(const Params& p) {
 std::vector<std::string> warnings(const Params& p) {
   std::vector<std::string> out;
   const double q = p.quasistatic_ratio();
-  if (q > 0.05) {
-    out.push_back("quasistatic bound 2 k_n v dt / (m g mu) = " + fmt(q) +
-                  " is above 0.05: the bar's force step per time step is not small against "
+  if (q > Params::kQuasistaticLimit) {
+    out.push_back("quasistatic bound 2 k_n v dt / (m g mu) = " + fmt(q) + " is above " +
+                  fmt(Params::kQuasistaticLimit) + ": the bar's force step per time step is not small against "
                   "static friction (lower dt or the bar speed-up)");
   }
   if (p.dt_s > 0.2 * p.dt_stability_limit_s()) {

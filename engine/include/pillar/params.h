@@ -47,13 +47,15 @@ struct Params {
   // (m_eff = m_s/2, k_n) and small grain-bar (m_s, 2 k_n) both give omega^2 = 2 k_n / m_s;
   // tangential modes are softer (omega^2 <= 12/7 k_n / m_s).
   double dt_stability_limit_s() const;
-  // Quasistatic bound 2 k_n v dt / (m g mu) with the lighter grain's mass (the stricter).
+  // Quasistatic bound 2 k_n v dt / (m g mu) with the lighter grain's mass (the stricter); above
+  // kQuasistaticLimit the run is warned about (warnings()), and the app says so too.
   double quasistatic_ratio() const;
+  static constexpr double kQuasistaticLimit = 0.05;
 };
 
 // Throws ParamError naming the first bad parameter, its value and the allowed range.
 void validate(const Params& p);
-// Warnings that do not stop a run (quasistatic bound above 0.05, ...).
+// Warnings that do not stop a run (quasistatic bound above kQuasistaticLimit, ...).
 std::vector<std::string> warnings(const Params& p);
 
 }  // namespace pillar

@@ -6,6 +6,7 @@ add_library(pillar_engine STATIC
   src/packing_generate.cpp
   src/pair_list.cpp
   src/thread_pool.cpp
+  src/thread_split.cpp
   src/contact_forces.cpp
   src/substrate.cpp
   src/sleep.cpp

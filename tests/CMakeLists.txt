@@ -25,6 +25,8 @@ pillar_add_test(tst_determinism fast)
 pillar_add_test(tst_sleeping fast)
 pillar_add_test(tst_step_choice fast)
 target_include_directories(tst_step_choice PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)  # a private class
+pillar_add_test(tst_thread_split fast)
+target_include_directories(tst_thread_split PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)  # a private class
 pillar_add_test(tst_trajectory fast)
 pillar_add_test(tst_protocol_result_file fast)
 target_include_directories(tst_protocol_result_file PRIVATE bench)  # bench_work_precision's cache of runs

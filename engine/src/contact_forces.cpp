@@ -198,9 +198,12 @@ void grain_grain(World::Impl& w) {
 // From blocked_min_grains on, for any thread count (so that the bits do not depend on it):
 // grains are cut into blocks of `force_block` (fixed, not per thread), and the pairs of a block
 // are those whose i lies in it (a contiguous range, the list being sorted by i). Each block
-// scatters its pairs in list order into its own grains, and into a spill buffer for grains of
-// the next block. Threads take whole blocks. Then each grain adds the spill of the block before
-// its own. Returns false (nothing done) if a pair reaches beyond the next block.
+// scatters its pairs in list order into its own grains, and into its spill buffer for grains
+// of the blocks after it. Threads take whole blocks. The bars' and external forces are added
+// next, then (World::Impl::add_spills, at the start of the substrate stage, by the thread that
+// owns the grain, which saves the threads one hand-over per step) each grain adds the spills of
+// the blocks before its own that reach it, the nearest last. Returns false (nothing done) if a
+// pair reaches beyond BlockedScratch::kMaxReachBlocks blocks.
 template <bool kRadiusLever, bool kDamping, bool kSleep>
 bool grain_grain_blocked(World::Impl& w) {
   GrainState& g = w.g;
@@ -210,49 +213,36 @@ bool grain_grain_blocked(World::Impl& w) {
   const int n = g.size(), block = w.force_block;
   const int blocks = (n + block - 1) / block;
   if (!w.blocked_order()) return false;
-  t.spill.resize(size_t(blocks) * size_t(block) * 3);
-  const int slices = w.threaded_step() ? std::min(w.pool->size(), blocks) : 1;
+  const bool threaded = w.threaded_step();
+  const int slices = threaded ? w.thread_split().slices() : 1;
   t.slice_overlap.assign(size_t(slices), w.max_overlap);
   double* __restrict fx = g.fx.data();
   double* __restrict fy = g.fy.data();
   double* __restrict tq = g.torque.data();
   const unsigned char* asleep = w.asleep.data();
   const bool wide = w.wide_simd && cpu_has_avx2();
-  auto scatter_blocks = [&](int s) {
-    const int b0 = int(std::int64_t(blocks) * s / slices), b1 = int(std::int64_t(blocks) * (s + 1) / slices);
+  auto scatter_blocks = [&](int s, int b0, int b1) {
     double max_overlap = t.slice_overlap[s];
     for (int b = b0; b < b1; ++b) {
       const int own_end = std::min(n, (b + 1) * block);
       std::fill(fx + b * block, fx + own_end, 0.0);
       std::fill(fy + b * block, fy + own_end, 0.0);
       std::fill(tq + b * block, tq + own_end, 0.0);
-      double* spill = t.spill.data() + size_t(b) * size_t(block) * 3;  // for grains of block b+1
-      std::fill(spill, spill + size_t(t.spill_end[b] - own_end) * 3, 0.0);
+      double* spill = t.spill.data() + t.spill_offset[b];  // for grains from own_end on
+      std::fill(spill, t.spill.data() + t.spill_offset[b + 1], 0.0);
       const ForceSums sums{fx, fy, tq, own_end, spill};
       scatter_pairs_on_cpu<kRadiusLever, kDamping, kSleep>(wide, law, pairs.data(), t.pair_start[b],
                                                             t.pair_start[b + 1], asleep, sums, max_overlap);
     }
     t.slice_overlap[s] = max_overlap;
   };
-  auto add_spills = [&](int s) {
-    const int b0 = int(std::int64_t(blocks) * s / slices), b1 = int(std::int64_t(blocks) * (s + 1) / slices);
-    for (int b = std::max(b0, 1); b < b1; ++b) {
-      const double* spill = t.spill.data() + size_t(b - 1) * size_t(block) * 3;
-      for (int i = b * block; i < t.spill_end[b - 1]; ++i, spill += 3) {
-        fx[i] += spill[0];
-        fy[i] += spill[1];
-        tq[i] += spill[2];
-      }
-    }
-  };
-  if (slices > 1) {
+  if (threaded) {
     ++w.pooled_steps;
-    w.pool->run([&](int s) { if (s < slices) scatter_blocks(s); });
-    w.pool->run([&](int s) { if (s < slices) add_spills(s); });
+    w.for_block_slices(scatter_blocks);
   } else {
-    scatter_blocks(0);
-    add_spills(0);
+    scatter_blocks(0, 0, blocks);
   }
+  w.spills_pending = true;  // added by the substrate stage, on the thread of each block
   for (double m : t.slice_overlap) w.max_overlap = std::max(w.max_overlap, m);
   return true;
 }
@@ -329,14 +319,43 @@ bool World::Impl::blocked_order() {
     for (size_t k = 0; k < list.size(); ++k) {
       while (b <= list[k].i / force_block) t.pair_start[b++] = int(k);
       const int block_of_i = list[k].i / force_block;
-      if (list[k].j / force_block > block_of_i + 1) t.reach_ok = false;
+      if (list[k].j / force_block > block_of_i + BlockedScratch::kMaxReachBlocks) t.reach_ok = false;
       t.spill_end[block_of_i] = std::max(t.spill_end[block_of_i], list[k].j + 1);
     }
     while (b < blocks) t.pair_start[b++] = int(list.size());
     t.pair_start[blocks] = int(list.size());
+    t.spill_offset.assign(size_t(blocks) + 1, 0);
+    for (int a = 0; a < blocks; ++a) {
+      const int own_end = std::min(g.size(), (a + 1) * force_block);
+      t.spill_offset[a + 1] = t.spill_offset[a] + size_t(t.spill_end[a] - own_end) * 3;
+    }
+    t.spill.resize(t.spill_offset[blocks]);
     blocks_valid = true;
   }
   return t.reach_ok;
+}
+
+void World::Impl::add_spills(int i0, int i1) {
+  if (!spills_pending) return;
+  const BlockedScratch& t = blocked;
+  const int n = g.size(), block = force_block;
+  double* __restrict fx = g.fx.data();
+  double* __restrict fy = g.fy.data();
+  double* __restrict tq = g.torque.data();
+  for (int b = i0 / block; b * block < i1; ++b) {
+    const int first = b * block, own_end = std::min(n, first + block);
+    for (int a = std::max(0, b - BlockedScratch::kMaxReachBlocks); a < b; ++a) {
+      const int end = std::min(own_end, t.spill_end[a]);
+      if (end <= first) continue;
+      // Block a's spill starts at the grain after its own, (a + 1) * block.
+      const double* spill = t.spill.data() + t.spill_offset[a] + size_t(first - (a + 1) * block) * 3;
+      for (int i = first; i < end; ++i, spill += 3) {
+        fx[i] += spill[0];
+        fy[i] += spill[1];
+        tq[i] += spill[2];
+      }
+    }
+  }
 }
 
 void World::Impl::contact_forces() {

@@ -185,24 +185,29 @@ void World::Impl::substrate_and_kick() {
     vy[i] += half_dt * fy[i] * inv_m[i];
     om[i] += dt * tq[i] * inv_i[i];
   };
-  if (any_asleep) {
-    // Sleepers stick again (sleep.cpp). Their sums are partial (pairs of two sleepers were
-    // skipped): set to the zero force of sticking, with v = 0 and omega = 0 they take the
-    // rule's sticking branch below and end as they were, bit for bit. The lanes over all
-    // grains beat a scalar pass over the awake list even with 61 % asleep (session 9).
-    const unsigned char* sleeper = asleep.data();
-    for (int i = 0; i < g.size(); ++i) {
+  const unsigned char* sleeper = any_asleep ? asleep.data() : nullptr;
+  // Per slice of grains: the spills of the blocked force sum (contact_forces.cpp), then the
+  // sleepers' sums. Sleepers stick again (sleep.cpp): their sums are partial (pairs of two
+  // sleepers were skipped), so they are set to the zero force of sticking; with v = 0 and
+  // omega = 0 they take the rule's sticking branch and end as they were, bit for bit. The
+  // lanes over all grains beat a scalar pass over the awake list even with 61 % asleep
+  // (session 9).
+  auto prepare_sums = [&](int i0, int i1) {
+    add_spills(i0, i1);
+    if (!sleeper) return;
+    for (int i = i0; i < i1; ++i) {
       const bool zero = sleeper[i] != 0;
       fx[i] = zero ? 0.0 : fx[i];
       fy[i] = zero ? 0.0 : fy[i];
       tq[i] = zero ? 0.0 : tq[i];
     }
-  }
+  };
 #if defined(__SSE2__)
   if (friction) {
     const SubstrateLanes lanes{vx, vy, om, fx, fy, tq, f_static_of, t_max_of, xi_w_of, inv_m, inv_i};
     const bool wide = wide_simd && cpu_has_avx2();
     for_grain_slices([&](int i0, int i1, int) {
+      prepare_sums(i0, i1);
       int done = i0;
 #if defined(__x86_64__)
       if (wide) {
@@ -214,12 +219,15 @@ void World::Impl::substrate_and_kick() {
       lanes.run(dt, xi_v, done, paired_end);
       for (int i = paired_end; i < i1; ++i) finish(i);
     });
+    spills_pending = false;
     return;
   }
 #endif
   for_grain_slices([&](int i0, int i1, int) {
+    prepare_sums(i0, i1);
     for (int i = i0; i < i1; ++i) finish(i);
   });
+  spills_pending = false;
 }
 
 }  // namespace pillar

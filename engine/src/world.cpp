@@ -56,6 +56,8 @@ void World::Impl::init_from(const WorldState& s) {
   if (n != params.n_grains) throw ParamError("state has " + std::to_string(n) + " grains, N = " +
                                               std::to_string(params.n_grains));
   g.resize(n);
+  choose_force_block();
+  blocks_valid = false;
   g.x = s.x_m;
   g.y = s.y_m;
   g.vx = s.vx_m_per_s;
@@ -215,7 +217,8 @@ const std::vector<double>& World::radius() const { return impl_->g.radius; }
 
 void World::set_threads(int threads, int min_grains, int block_grains, int min_awake) {
   impl_->blocked_min_grains = min_grains;
-  impl_->force_block = std::max(16, block_grains);
+  impl_->force_block_asked = block_grains > 0 ? std::max(16, block_grains) : 0;
+  impl_->choose_force_block();
   impl_->threaded_min_awake = min_awake;
   impl_->blocks_valid = false;
   if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
@@ -229,6 +232,7 @@ void World::set_adaptive_step(bool on) {
   impl_->adaptive_step = on;
   impl_->pool_allowed = impl_->sleep_allowed = true;
 }
+void World::set_thread_balancing(bool on) { impl_->split.set_balancing(on); }
 std::int64_t World::pooled_step_count() const { return impl_->pooled_steps; }
 
 void World::set_sleeping(bool on) { impl_->sleeping = on; }

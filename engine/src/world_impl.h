@@ -1,5 +1,7 @@
 // The World's private data, shared by the files that implement its stages.
 #pragma once
+#include <algorithm>
+#include <bit>
 #include <cstdint>
 
 #include "grain_state.h"
@@ -7,6 +9,7 @@
 #include "pair_list.h"
 #include "step_choice.h"
 #include "thread_pool.h"
+#include "thread_split.h"
 #include "pillar/params.h"
 #include "pillar/world.h"
 
@@ -19,12 +22,16 @@ struct PairForce {
 
 // Scratch of the blocked force sum (contact_forces.cpp).
 struct BlockedScratch {
+  // A block's pairs may reach grains of this many blocks after its own (its spill covers them).
+  static constexpr int kMaxReachBlocks = 8;
   std::vector<int> pair_start;  // (blocks + 1) first pair of each block
-  bool reach_ok = true;         // no pair reaches past the next block
-  std::vector<double> spill;    // (blocks x block x 3) forces and torques for the next block
-  // One past the last grain of the next block that a pair of block b reaches: only the spill
-  // up to there is zeroed and added (in the spatial order that is the first rows of the block).
+  bool reach_ok = true;         // no pair reaches past kMaxReachBlocks blocks
+  // One past the last grain after its own that a pair of block b reaches: the spill of block b
+  // holds the forces and torques (3 per grain) for the grains from its end up to there, at
+  // spill_offset[b] in `spill`. In the spatial order these are the next rows.
   std::vector<int> spill_end;
+  std::vector<std::size_t> spill_offset;  // (blocks + 1)
+  std::vector<double> spill;
   std::vector<double> slice_overlap;
 };
 
@@ -40,14 +47,23 @@ struct World::Impl {
   // Threads (set_threads). From blocked_min_grains on, the force sum is blocked for every
   // thread count, so that the bits do not depend on it; below, the step is one plain loop.
   int blocked_min_grains = 1000;
-  int force_block = 512;  // grains per block of the force sum (fixed: part of the result)
+  // Grains per block of the force sum: fixed for a World (part of the result), set by
+  // set_threads or else by N (force_block_for).
+  int force_block_asked = 0;  // 0: by N
+  int force_block = 512;
+  // N / 8 up to a power of two, from 64 to 512: at N = 1000 eight blocks (128), so that the
+  // split between threads can follow the work (thread_split.h; with two blocks of 512 the
+  // creeping top was all in one thread's), and from N = 4000 on 512, where a block's pairs
+  // reach about one block ahead (the rows are longer) and more blocks would add spills.
+  static int force_block_for(int n) { return std::clamp(int(std::bit_ceil(unsigned(std::max(1, n / 8)))), 64, 512); }
+  void choose_force_block() { force_block = force_block_asked > 0 ? force_block_asked : force_block_for(g.size()); }
   int threaded_min_awake = 512;
   ThreadPool* pool = nullptr;
   bool blocks_valid = false;
   BlockedScratch blocked;
   bool blocked_step() const { return g.size() >= blocked_min_grains; }
   // Whether this step's force sum runs in blocks (also readying the block ranges after a
-  // rebuild): blocked_step(), and no pair reaches beyond the next block.
+  // rebuild): blocked_step(), and no pair reaches beyond BlockedScratch::kMaxReachBlocks.
   bool blocked_order();
   // Threads need two blocks at least: with one, only the per-grain stages would split. Nor do
   // they serve a step whose awake grains are fewer than threaded_min_awake: a mostly sleeping
@@ -72,7 +88,24 @@ struct World::Impl {
     double seconds = 0;
   } chunk;  // the chunk of steps World::advance is timing
   unsigned step_options() const;  // the StepChoice options this World offers now
-  // f(begin, end) over slices of the grains, one per thread when the step is threaded.
+  // The runs of blocks each thread takes in a threaded step (thread_split.h), readied for the
+  // current grain count and pool.
+  ThreadSplit split;
+  int force_blocks() const { return (g.size() + force_block - 1) / force_block; }
+  ThreadSplit& thread_split() {
+    split.prepare(force_blocks(), pool ? pool->size() : 1);
+    return split;
+  }
+  // f(slice, first_block, end_block) on each slice's thread, timed for the split.
+  template <class F>
+  void for_block_slices(F f) {
+    ThreadSplit& s = thread_split();
+    pool->run([&](int t) {
+      if (t < s.slices()) s.timed(t, [&] { f(t, s.first_block(t), s.end_block(t)); });
+    });
+  }
+  // f(begin, end, slice) over slices of the grains: when the step is threaded, each thread's
+  // grains are those of its blocks of the force sum.
   template <class F>
   void for_grain_slices(F f) {
     const int n = g.size();
@@ -80,8 +113,7 @@ struct World::Impl {
       f(0, n, 0);
       return;
     }
-    const int slices = pool->size();
-    pool->run([&](int s) { f(int(std::int64_t(n) * s / slices), int(std::int64_t(n) * (s + 1) / slices), s); });
+    for_block_slices([&](int s, int b0, int b1) { f(b0 * force_block, std::min(n, b1 * force_block), s); });
   }
   // Sleeping grains (model.md §5, exact; sleep.cpp). `forces_trusted`: the force arrays hold
   // the engine's own post-substrate sums of the last step (false for a fresh state or after an
@@ -137,6 +169,10 @@ struct World::Impl {
   void note_stuck_after_step();  // sleep.cpp: after the substrate stage of an awake-only step
   void contact_forces();         // contact_forces.cpp: grain-grain and grain-bar
   void substrate_and_kick();     // substrate.cpp: sticking rule, second half kick, rotation
+  // The blocked force sum's spills into grains [i0, i1) (whole blocks, or all grains), if the
+  // last contact_forces() left them pending; the substrate stage calls it.
+  void add_spills(int i0, int i1);
+  bool spills_pending = false;
 };
 
 }  // namespace pillar

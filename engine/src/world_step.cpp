@@ -113,6 +113,7 @@ void World::Impl::rebuild() {
 void World::step() {
   Impl& w = *impl_;
   auto t0 = Clock::now();
+  w.split.begin_step();
   const double max_disp2 = w.kick_and_drift();
   ++w.step;
   w.update_bar_position();
@@ -136,6 +137,7 @@ void World::step() {
   w.forces_trusted = true;
   w.bar_work += w.bar_force * w.params.bar_velocity_m_per_s() * w.params.dt_s;
   w.profile.substrate_s += seconds_since(t3);
+  w.split.end_step();
 }
 
 // The options of the clock's choice: the pool where it can serve (more than one thread, and the

@@ -1,13 +1,19 @@
-// bench_threads: one thread, two threads on every step, and two threads chosen chunk by chunk by
-// the clock (World::set_adaptive_step, the default), from the same state in interleaved
-// rounds, so that all three see the same load on this shared machine. The trajectories must be
-// the same bits: max_dx_D is each variant's largest position difference from one thread's, in D
-// (0 when they agree).
+// bench_threads: for each block size of the force sum, one thread, two threads on every step
+// with the even split of blocks, two threads with the split moved by the clock (thread_split.h,
+// the default), and two threads chosen chunk by chunk by the clock (World::set_adaptive_step,
+// the default), from the same state in interleaved rounds, so that all see the same load on
+// this shared machine. The trajectories of one block size must be the same bits: max_dx_D is
+// each variant's largest position difference from that block's one thread, in D (0 when they
+// agree). Another block size sums in another order, so another trajectory.
 // Prints CSV, one row per variant:
-//   variant,n,steps,fastest_ns,median_ns,ratio_to_one_thread,pooled_fraction,max_dx_D
-// ratio_to_one_thread compares the fastest rounds; on stderr every round.
+//   variant,block,n,steps,fastest_ns,median_ns,ratio_to_one_thread,ratio_to_first,
+//   pooled_fraction,blocked,max_dx_D
+// ratio_to_one_thread compares the fastest rounds with one thread of the same block size,
+// ratio_to_first with one thread of the first; blocked: the force sum ran in blocks (no pair
+// reached beyond the next block). On stderr every round.
 // Usage: bench_threads [--state run.h5] [--n 1000] [--steps 20000] [--rounds 5] [--packings DIR]
-//                      [--sleeping 0|1] (default 1, as the CLI and the app run)
+//                      [--blocks 0,512] (the default; 0 is the engine's choice by N) [--sleeping 0|1] (default 1, as the CLI
+//                      and the app run)
 // --state: start from the last frame of a trajectory (e.g. the study's protocol, sleeping on as
 // there); without it, the N pillar compressed with S = 1000 to strain 0.02, timed at S = 1000.
 #include <algorithm>
@@ -23,10 +29,14 @@ namespace {
 
 struct Variant {
   const char* name;
+  int block;  // grains per block of the force sum (part of the result: one_thread of each block is its reference)
   int threads;
   bool adaptive;
+  bool balancing;  // the runs of blocks moved by the clock (World::set_thread_balancing)
   std::vector<double> ns;
   double pooled_fraction = 0, max_dx_D = 0;
+  bool blocked = false;
+  std::vector<double> x;  // final positions (one_thread only)
 };
 
 double median(std::vector<double> v) {
@@ -39,6 +49,7 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
   std::string state_file, dir = "bench-packings";
   int n = 1000, rounds = 5;
+  std::vector<int> blocks{0, 512};  // 0: by N, the default
   long steps = 20000;
   bool sleeping = true;
   for (int k = 1; k + 1 < argc; k += 2) {
@@ -47,6 +58,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[k], "--steps")) steps = std::atol(argv[k + 1]);
     else if (!std::strcmp(argv[k], "--rounds")) rounds = std::atoi(argv[k + 1]);
     else if (!std::strcmp(argv[k], "--packings")) dir = argv[k + 1];
+    else if (!std::strcmp(argv[k], "--blocks")) blocks = bench::int_list(argv[k + 1]);
     else if (!std::strcmp(argv[k], "--sleeping")) sleeping = std::atoi(argv[k + 1]) != 0;
   }
   pillar::WorldState start;
@@ -59,33 +71,43 @@ int main(int argc, char** argv) {
     start = bench::at_bar_speedup(bench::plastic_flow_state(bench::cached_packing(n, 1, dir), p), 1000);
   }
   n = int(start.x_m.size());
-  std::vector<Variant> variants{{"one_thread", 1, false, {}}, {"two_threads", 2, false, {}},
-                                {"two_threads_by_clock", 2, true, {}}};
-  std::vector<double> reference_x;
+  std::vector<Variant> variants;
+  for (int block : blocks) {
+    variants.push_back({"one_thread", block, 1, false, true, {}, 0, 0, false, {}});
+    variants.push_back({"two_threads_even_split", block, 2, false, false, {}, 0, 0, false, {}});
+    variants.push_back({"two_threads", block, 2, false, true, {}, 0, 0, false, {}});
+    variants.push_back({"two_threads_by_clock", block, 2, true, true, {}, 0, 0, false, {}});
+  }
   for (int r = 0; r < rounds; ++r) {
     for (Variant& v : variants) {
       pillar::World w(start);
-      w.set_threads(v.threads);
+      w.set_threads(v.threads, 1000, v.block);
       w.set_adaptive_step(v.adaptive);
+      w.set_thread_balancing(v.balancing);
       w.set_sleeping(sleeping);
       const auto t0 = std::chrono::steady_clock::now();
       w.advance(steps);
       const double ns = 1e9 * bench::seconds_since(t0) / double(steps) / double(n);
       v.ns.push_back(ns);
       v.pooled_fraction = double(w.pooled_step_count()) / double(steps);
-      if (reference_x.empty()) reference_x = w.x();
+      v.blocked = w.force_sum_blocked();
+      Variant& one = variants[size_t(&v - variants.data()) / 4 * 4];  // this block's one_thread
+      if (one.x.empty()) one.x = w.x();
       for (int i = 0; i < n; ++i)
-        v.max_dx_D = std::max(v.max_dx_D, std::abs(w.x()[i] - reference_x[i]) / start.params.diameter_large_m);
-      std::fprintf(stderr, "round %d %s: %.2f ns per grain-step, %.0f %% of steps pooled\n", r + 1, v.name, ns,
-                   100 * v.pooled_fraction);
+        v.max_dx_D = std::max(v.max_dx_D, std::abs(w.x()[i] - one.x[i]) / start.params.diameter_large_m);
+      std::fprintf(stderr, "round %d %s, blocks of %d: %.2f ns per grain-step, %.0f %% of steps pooled\n", r + 1,
+                   v.name, v.block, ns, 100 * v.pooled_fraction);
     }
   }
-  std::printf("variant,n,steps,fastest_ns,median_ns,ratio_to_one_thread,pooled_fraction,max_dx_D\n");
-  const double one = *std::min_element(variants[0].ns.begin(), variants[0].ns.end());
+  std::printf("variant,block,n,steps,fastest_ns,median_ns,ratio_to_one_thread,ratio_to_first,pooled_fraction,"
+              "blocked,max_dx_D\n");
+  const double first = *std::min_element(variants[0].ns.begin(), variants[0].ns.end());
   for (const Variant& v : variants) {
+    const Variant& one = variants[size_t(&v - variants.data()) / 4 * 4];
     const double fastest = *std::min_element(v.ns.begin(), v.ns.end());
-    std::printf("%s,%d,%ld,%.2f,%.2f,%.3f,%.3f,%.3g\n", v.name, n, steps, fastest, median(v.ns), one / fastest,
-                v.pooled_fraction, v.max_dx_D);
+    const double one_fastest = *std::min_element(one.ns.begin(), one.ns.end());
+    std::printf("%s,%d,%d,%ld,%.2f,%.2f,%.3f,%.3f,%.3f,%d,%.3g\n", v.name, v.block, n, steps, fastest, median(v.ns),
+                one_fastest / fastest, first / fastest, v.pooled_fraction, int(v.blocked), v.max_dx_D);
   }
   return 0;
 }

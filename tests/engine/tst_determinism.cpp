@@ -3,6 +3,7 @@
 #include <QtTest>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "pillar/world.h"
@@ -51,6 +52,44 @@ class TstDeterminism : public QObject {
       QVERIFY(std::memcmp(ends[0].x_m.data(), ends[k].x_m.data(), 300 * sizeof(double)) == 0);
       QVERIFY(std::memcmp(ends[0].torque_N_m.data(), ends[k].torque_N_m.data(), 300 * sizeof(double)) == 0);
       QVERIFY(ends[0].contacts.size() == ends[k].contacts.size());
+    }
+  }
+
+  // Blocks of 16 grains at N = 300: a block's pairs reach several blocks ahead (the rows of the
+  // pillar are longer than a block), so each grain adds the spills of several blocks before
+  // its own. The forces equal the plain loop's to rounding (a lost or doubled spill would be off
+  // by whole contact forces), and 1, 2 and 3 threads, with the split moved by the clock, give the
+  // same bits.
+  void spillsReachingSeveralBlocksAhead() {
+    const pillar::Params p = scenes::fast_compression(300);
+    pillar::World plain(p, scenes::pillar_packing(300, 5));
+    plain.advance(2000);
+    const pillar::WorldState start = plain.state();
+    plain.set_threads(1, 1000000);  // never blocked: one loop over the list
+    plain.advance(1);
+    QVERIFY(!plain.force_sum_blocked());
+    double largest = 0, worst = 0;
+    std::vector<pillar::WorldState> ends;
+    for (int threads : {1, 2, 3}) {
+      pillar::World w(start);
+      w.set_threads(threads, 0, 16, 0);
+      w.set_adaptive_step(false);
+      w.advance(1);
+      QVERIFY(w.force_sum_blocked());
+      if (threads == 1) {
+        for (int i = 0; i < 300; ++i) {
+          largest = std::max({largest, std::abs(plain.fx()[i]), std::abs(plain.fy()[i])});
+          worst = std::max({worst, std::abs(plain.fx()[i] - w.fx()[i]), std::abs(plain.fy()[i] - w.fy()[i])});
+        }
+      }
+      w.advance(3000);
+      ends.push_back(w.state());
+    }
+    QVERIFY(largest > 0);
+    QVERIFY2(worst <= 1e-12 * largest, qPrintable(QString("%1 of %2 N").arg(worst).arg(largest)));
+    for (size_t k = 1; k < ends.size(); ++k) {
+      QVERIFY(same_state(ends[0], ends[k]));
+      QVERIFY(std::memcmp(ends[0].fx_N.data(), ends[k].fx_N.data(), 300 * sizeof(double)) == 0);
     }
   }
 

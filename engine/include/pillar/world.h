@@ -86,15 +86,19 @@ class World {
 
   // Threads for the step (0 = all cores, at most 64). The trajectory is the same, bit for bit,
   // for every count. From min_grains on the force sum runs in blocks of block_grains grains
-  // (fixed, so part of the result); below, the step stays one plain loop on one thread. A step
-  // with fewer than min_awake grains awake runs on one thread. Tests lower all three.
-  void set_threads(int threads, int min_grains = 1000, int block_grains = 512, int min_awake = 512);
+  // (fixed, so part of the result; 0: by N, 128 at N = 1000 and 512 from N = 4000 on); below,
+  // the step stays one plain loop on one thread. A step with fewer than min_awake grains awake
+  // runs on one thread. Tests lower all three.
+  void set_threads(int threads, int min_grains = 1000, int block_grains = 0, int min_awake = 512);
   int threads() const;
   // advance() runs each chunk of 1000 steps on the pool or on one thread, with or without
   // sleeping grains, whichever its clock found fastest lately (on by default: a VM's second vCPU
   // comes and goes with the host's load, and sleeping pays only when most grains sleep). Off,
   // the pool serves every step it can and sleeping is as set_sleeping says. The bits are the same.
   void set_adaptive_step(bool on);
+  // In a threaded step each thread takes a run of blocks, moved by the clock so that the threads
+  // finish together (on by default); off keeps the even split (for benchmarks). Same bits.
+  void set_thread_balancing(bool on);
   std::int64_t pooled_step_count() const;  // steps whose force sum ran on more than one thread
   // Whether the last force sum ran in blocks (false below min_grains, or if some pair reached
   // beyond the next block, when the plain loop serves every thread count alike).

@@ -1,0 +1,75 @@
+// How a threaded step deals its work to the threads: each thread (a slice) takes one contiguous
+// run of the force sum's blocks, and the per-grain stages split at the same grains, so that a
+// grain's data stays in one core's cache from stage to stage. Which thread adds a block changes
+// no bit (each block is summed in its own fixed order), so the runs may be moved freely, and
+// they are, by the clock: in the study's creeping pillar the work is not where the grains are
+// (the moving top costs more per grain than the resting bottom, and the grains are sorted in
+// rows, so one run held the top; session 11 saw the caller wait for the worker 17 % of a step).
+// Every kSampleEvery-th step each slice times its jobs; every kLookEvery sampled steps the runs
+// are redrawn so that each gets an equal share of the measured time, taking the cost per block
+// as even within each slice.
+#pragma once
+#include <algorithm>
+#include <chrono>
+#include <vector>
+
+namespace pillar {
+
+class ThreadSplit {
+ public:
+  static constexpr int kSampleEvery = 8;  // steps
+  static constexpr int kLookEvery = 16;   // sampled steps
+
+  // An even split of `blocks` between `slices`; keeps the current runs if nothing changed.
+  void prepare(int blocks, int slices) {
+    slices = std::max(1, std::min(slices, blocks));
+    if (blocks == blocks_ && slices == int(first_.size()) - 1) return;
+    blocks_ = blocks;
+    first_.resize(size_t(slices) + 1);
+    for (int s = 0; s <= slices; ++s) first_[s] = int(std::int64_t(blocks) * s / slices);
+    busy_.assign(size_t(slices), Busy{});
+    sampled_ = 0;
+  }
+  int slices() const { return int(first_.size()) - 1; }
+  // Off: the even split stays (benchmarks compare the two).
+  void set_balancing(bool on) {
+    balancing_ = on;
+    blocks_ = 0;  // the next prepare() starts from the even split
+  }
+  int first_block(int slice) const { return first_[size_t(slice)]; }
+  int end_block(int slice) const { return first_[size_t(slice) + 1]; }
+
+  // Whether this step's jobs are timed (set by begin_step, read by the jobs).
+  bool sampling() const { return sampling_; }
+  void begin_step() { sampling_ = balancing_ && (++step_ % kSampleEvery) == 0 && slices() > 1; }
+  // A slice's job took `seconds` (called by that slice's thread only; each has its own line).
+  void add_busy(int slice, double seconds) { busy_[size_t(slice)].seconds += seconds; }
+  // After a sampled step: now and then, redraw the runs.
+  void end_step();
+
+  // Times a job of slice s if this step is sampled.
+  template <class F>
+  void timed(int slice, F f) {
+    if (!sampling_) {
+      f();
+      return;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    add_busy(slice, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+
+ private:
+  struct alignas(64) Busy {
+    double seconds = 0;
+  };
+  int blocks_ = 0;
+  std::vector<int> first_;  // slices + 1 block indices
+  std::vector<Busy> busy_;
+  long step_ = 0;
+  int sampled_ = 0;
+  bool sampling_ = false;
+  bool balancing_ = true;
+};
+
+}  // namespace pillar

@@ -1,5 +1,6 @@
 // Grain-substrate friction with the sticking rule (model.md §3), applied to the summed contact
 // forces, then the second half kick of velocity Verlet and the first-order rotation update.
+#include <algorithm>
 #include <cmath>
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -192,6 +193,17 @@ void World::Impl::substrate_and_kick() {
   // omega = 0 they take the rule's sticking branch and end as they were, bit for bit. The
   // lanes over all grains beat a scalar pass over the awake list even with 61 % asleep
   // (session 9).
+  // The next step's kick and drift on the same grains, when World::advance asks for it.
+  const bool ahead = kick_next_in_substrate;
+  double slice_max[64] = {};
+  auto kick_ahead = [&](int i0, int i1, int slice) {
+    if (ahead) slice_max[slice] = kick_drift_range_max(i0, i1);
+  };
+  auto end_of_stage = [&] {
+    spills_pending = false;
+    kick_done_ahead = ahead;
+    if (ahead) kick_ahead_max_disp2 = *std::max_element(slice_max, slice_max + 64);
+  };
   auto prepare_sums = [&](int i0, int i1) {
     add_spills(i0, i1);
     if (!sleeper) return;
@@ -206,7 +218,7 @@ void World::Impl::substrate_and_kick() {
   if (friction) {
     const SubstrateLanes lanes{vx, vy, om, fx, fy, tq, f_static_of, t_max_of, xi_w_of, inv_m, inv_i};
     const bool wide = wide_simd && cpu_has_avx2();
-    for_grain_slices([&](int i0, int i1, int) {
+    for_grain_slices([&](int i0, int i1, int slice) {
       prepare_sums(i0, i1);
       int done = i0;
 #if defined(__x86_64__)
@@ -218,16 +230,18 @@ void World::Impl::substrate_and_kick() {
       const int paired_end = done + (i1 - done) / 2 * 2;
       lanes.run(dt, xi_v, done, paired_end);
       for (int i = paired_end; i < i1; ++i) finish(i);
+      kick_ahead(i0, i1, slice);
     });
-    spills_pending = false;
+    end_of_stage();
     return;
   }
 #endif
-  for_grain_slices([&](int i0, int i1, int) {
+  for_grain_slices([&](int i0, int i1, int slice) {
     prepare_sums(i0, i1);
     for (int i = i0; i < i1; ++i) finish(i);
+    kick_ahead(i0, i1, slice);
   });
-  spills_pending = false;
+  end_of_stage();
 }
 
 }  // namespace pillar

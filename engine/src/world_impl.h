@@ -165,6 +165,12 @@ struct World::Impl {
   bool needs_rebuild(double max_disp2) const;
   // Stages of one step, in order (world_step.cpp).
   double kick_and_drift();       // returns the largest squared displacement since rebuild
+  double kick_drift_range_max(int i0, int i1);  // grains [i0, i1) only, on this thread
+  // Set by World::advance when another step follows at once: substrate_and_kick then also
+  // kicks and drifts every grain for the next step, whose kick_and_drift takes its result.
+  bool kick_next_in_substrate = false;
+  bool kick_done_ahead = false;
+  double kick_ahead_max_disp2 = 0;
   void choose_sleepers();        // sleep.cpp: after the drift and any rebuild
   void note_stuck_after_step();  // sleep.cpp: after the substrate stage of an awake-only step
   void contact_forces();         // contact_forces.cpp: grain-grain and grain-bar

@@ -1,5 +1,6 @@
 // The step as a list of named stages (model.md §3), each timed into World::profile():
-//   1. first half kick v += F dt / 2m and drift x += v dt (F from the previous step);
+//   1. first half kick v += F dt / 2m and drift x += v dt (F from the previous step; inside
+//      World::advance done by the previous step's stage 4, and timed there);
 //   2. move the top bar to its place at the new step; rebuild neighbours if anything moved more
 //      than half the skin since the last rebuild;
 //   2b. choose the sleeping grains (sleep.cpp): stuck, and touching nothing that moves;
@@ -50,7 +51,7 @@ __attribute__((target("avx2"))) void kick_drift_range_wide(
 #endif
 }  // namespace
 
-double World::Impl::kick_and_drift() {
+double World::Impl::kick_drift_range_max(int i0, int i1) {
   const double dt = params.dt_s;
   double* __restrict x = g.x.data();
   double* __restrict y = g.y.data();
@@ -61,27 +62,34 @@ double World::Impl::kick_and_drift() {
   const double* __restrict inv_m = g.inv_mass.data();
   const double* __restrict xr = x_ref.data();
   const double* __restrict yr = y_ref.data();
+  const bool wide = wide_simd && cpu_has_avx2();
+  constexpr int kChunk = 256;
+  double disp2[kChunk];
+  double max_disp2 = 0;
+  for (int c0 = i0; c0 < i1; c0 += kChunk) {
+    const int c1 = std::min(i1, c0 + kChunk);
+#if defined(__x86_64__)
+    if (wide) kick_drift_range_wide(dt, x, y, vx, vy, fx, fy, inv_m, xr, yr, c0, c1, disp2);
+    else kick_drift_range(dt, x, y, vx, vy, fx, fy, inv_m, xr, yr, c0, c1, disp2);
+#else
+    (void)wide;
+    kick_drift_range(dt, x, y, vx, vy, fx, fy, inv_m, xr, yr, c0, c1, disp2);
+#endif
+    for (int k = 0; k < c1 - c0; ++k) max_disp2 = std::max(max_disp2, disp2[k]);
+  }
+  return max_disp2;
+}
+
+double World::Impl::kick_and_drift() {
+  if (kick_done_ahead) {  // by the last step's substrate stage
+    kick_done_ahead = false;
+    return kick_ahead_max_disp2;
+  }
   // Every grain, sleepers too: a stuck grain (v = 0, F = 0) gets v += 0 and x += 0, the same bits
   // as skipping it, and the four-lane loop over all grains was faster than a scalar one over
   // the list of moving grains even with 61 % asleep (session 9, bench_sleep).
   double slice_max[64] = {};
-  const bool wide = wide_simd && cpu_has_avx2();
-  for_grain_slices([&](int i0, int i1, int slice) {
-    constexpr int kChunk = 256;
-    double disp2[kChunk];
-    double max_disp2 = 0;
-    for (int c0 = i0; c0 < i1; c0 += kChunk) {
-      const int c1 = std::min(i1, c0 + kChunk);
-#if defined(__x86_64__)
-      if (wide) kick_drift_range_wide(dt, x, y, vx, vy, fx, fy, inv_m, xr, yr, c0, c1, disp2);
-      else kick_drift_range(dt, x, y, vx, vy, fx, fy, inv_m, xr, yr, c0, c1, disp2);
-#else
-      kick_drift_range(dt, x, y, vx, vy, fx, fy, inv_m, xr, yr, c0, c1, disp2);
-#endif
-      for (int k = 0; k < c1 - c0; ++k) max_disp2 = std::max(max_disp2, disp2[k]);
-    }
-    slice_max[slice] = max_disp2;
-  });
+  for_grain_slices([&](int i0, int i1, int slice) { slice_max[slice] = kick_drift_range_max(i0, i1); });
   return *std::max_element(slice_max, slice_max + 64);
 }
 
@@ -154,8 +162,17 @@ unsigned World::Impl::step_options() const {
 
 void World::advance(std::int64_t n) {
   Impl& w = *impl_;
+  // Within a run of steps, each step's substrate stage also does the next step's kick and drift
+  // (the same operations on the same grains: the same bits), which saves the threads one
+  // hand-over per step. Not before the watchdog looks at the state, nor in the last step.
   auto run = [&](std::int64_t steps) {
+    struct NoKickAhead {
+      World::Impl& w;
+      ~NoKickAhead() { w.kick_next_in_substrate = false; }
+    } reset{w};
     for (std::int64_t k = 0; k < steps; ++k) {
+      const bool checked = watchdog_interval > 0 && (w.step + 1) % watchdog_interval == 0;
+      w.kick_next_in_substrate = k + 1 < steps && !checked;
       step();
       if (watchdog_interval > 0 && w.step % watchdog_interval == 0) check_health();
     }

@@ -93,6 +93,29 @@ class TstDeterminism : public QObject {
     }
   }
 
+  // Inside advance() each step's substrate stage also kicks and drifts for the next step (one
+  // hand-over of the threads fewer); step() by step() does each kick in its own step. Both
+  // give the same bits, on one thread and on two, with sleepers and without.
+  void kickAheadInAdvanceChangesNothing() {
+    const pillar::Params p = scenes::fast_compression(300);
+    for (int threads : {1, 2}) {
+      for (bool sleeping : {false, true}) {
+        pillar::World stepped(p, scenes::pillar_packing(300, 5)), advanced(p, scenes::pillar_packing(300, 5));
+        for (pillar::World* w : {&stepped, &advanced}) {
+          w->set_threads(threads, 0, 64, 0);
+          w->set_adaptive_step(false);
+          w->set_sleeping(sleeping);
+        }
+        for (int k = 0; k < 3000; ++k) stepped.step();
+        for (int k = 0; k < 3000; k += 700) advanced.advance(std::min(700, 3000 - k));
+        QVERIFY(same_state(stepped.state(), advanced.state()));
+        QVERIFY(std::memcmp(stepped.state().x_m.data(), advanced.state().x_m.data(), 300 * sizeof(double)) == 0);
+        QVERIFY(std::memcmp(stepped.state().vx_m_per_s.data(), advanced.state().vx_m_per_s.data(),
+                            300 * sizeof(double)) == 0);
+      }
+    }
+  }
+
   // The default thread choice (World::set_adaptive_step): advance() gives chunks of 1000
   // steps to the pool or to one thread by the clock. The first chunk always runs on the pool and
   // the second on one thread (each option is measured before any choice), so a run of 5000

@@ -248,18 +248,20 @@ bool grain_grain_blocked(World::Impl& w) {
 }
 
 // A bar is a grain of infinite radius (doubled stiffness); side = +1 for the top bar (above the
-// grains, normal force pushes down), -1 for the bottom bar. Returns the total normal force.
+// grains, normal force pushes down), -1 for the bottom bar. The grains near[k0, k1); each one's
+// normal force goes to fn_out[k] (0 without contact; fn_out may be null).
 // Sleepers (asleep non-null) are skipped: none touches the top bar, and a stuck grain's contact
 // with the fixed bottom bar would repeat itself exactly.
-double grain_bar(World::Impl& w, const std::vector<int>& near, double bar_y, int side,
-                 std::vector<double>& history, const unsigned char* asleep) {
+void grain_bar(World::Impl& w, const std::vector<int>& near, int k0, int k1, double bar_y, int side,
+               std::vector<double>& history, const unsigned char* asleep, double* fn_out, double& max_overlap) {
   GrainState& g = w.g;
   const Params& p = w.params;
   const double kn = 2 * p.k_n_N_per_m, kt = 2 * p.k_t_N_per_m(), mu = p.mu_grain, dt = p.dt_s;
   const double gamma = p.normal_damping_N_s_per_m;
   const double bar_vy = side > 0 ? -p.bar_velocity_m_per_s() : 0.0;
-  double total = 0;
-  for (int i : near) {
+  for (int k = k0; k < k1; ++k) {
+    const int i = near[size_t(k)];
+    if (fn_out) fn_out[k] = 0.0;
     if (asleep && asleep[i]) continue;
     const double gap = side > 0 ? bar_y - g.y[i] : g.y[i] - bar_y;  // centre to bar plane
     const double delta = g.radius[i] - gap;
@@ -267,7 +269,7 @@ double grain_bar(World::Impl& w, const std::vector<int>& near, double bar_y, int
       history[i] = 0.0;
       continue;
     }
-    w.max_overlap = std::max(w.max_overlap, delta);
+    max_overlap = std::max(max_overlap, delta);
     // Contact point at R_i toward the bar: offset (0, side R); its velocity along x is
     // v_x + omega * (-side R). The bars do not move along x.
     const double vt = g.vx[i] - side * g.omega[i] * g.radius[i];
@@ -283,9 +285,15 @@ double grain_bar(World::Impl& w, const std::vector<int>& near, double bar_y, int
     g.fx[i] += ft;
     g.fy[i] -= side * fn;
     g.torque[i] += -side * g.radius[i] * ft;  // (0, side R) x (ft, 0)
-    total += fn;
+    if (fn_out) fn_out[k] = fn;
   }
-  return total;
+}
+
+// The entries of an ascending list of grains that lie in [i0, i1).
+std::pair<int, int> entries_within(const std::vector<int>& near, int i0, int i1) {
+  const auto first = std::lower_bound(near.begin(), near.end(), i0);
+  const auto last = std::lower_bound(first, near.end(), i1);
+  return {int(first - near.begin()), int(last - near.begin())};
 }
 
 // Calls f with the three switches of the pair loop as compile-time constants.
@@ -368,21 +376,37 @@ void World::Impl::contact_forces() {
                   std::fill(g.torque.begin(), g.torque.end(), 0.0);
                   grain_grain<lever(), damp(), sleep()>(*this);
                 });
+  bar_fn_top.resize(near_top.size());
+  finish_overlap.fill(0.0);
+}
+
+void World::Impl::finish_force_sums(int i0, int i1, int slice) {
+  add_spills(i0, i1);
   const unsigned char* sleepers = any_asleep ? asleep.data() : nullptr;
   if (bars_active) {
-    bar_force = grain_bar(*this, near_top, bar_top_y, +1, g.ut_top, sleepers);
-    grain_bar(*this, near_bottom, bar_bottom_y, -1, g.ut_bottom, sleepers);
-  } else {
-    bar_force = 0;
+    double& overlap = finish_overlap[size_t(slice)];
+    const auto [t0, t1] = entries_within(near_top, i0, i1);
+    grain_bar(*this, near_top, t0, t1, bar_top_y, +1, g.ut_top, sleepers, bar_fn_top.data(), overlap);
+    const auto [b0, b1] = entries_within(near_bottom, i0, i1);
+    grain_bar(*this, near_bottom, b0, b1, bar_bottom_y, -1, g.ut_bottom, sleepers, nullptr, overlap);
   }
   if (g.has_external) {
-    for (int i = 0; i < g.size(); ++i) {
+    for (int i = i0; i < i1; ++i) {
       if (sleepers && sleepers[i]) continue;
       g.fx[i] += g.ext_fx[i];
       g.fy[i] += g.ext_fy[i];
       g.torque[i] += g.ext_torque[i];
     }
   }
+}
+
+void World::Impl::force_sums_finished() {
+  spills_pending = false;
+  double total = 0;  // F_bar, summed in the order of near_top on any thread count
+  if (bars_active)
+    for (double fn : bar_fn_top) total += fn;
+  bar_force = total;
+  for (double m : finish_overlap) max_overlap = std::max(max_overlap, m);
 }
 
 }  // namespace pillar

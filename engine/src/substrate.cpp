@@ -187,12 +187,6 @@ void World::Impl::substrate_and_kick() {
     om[i] += dt * tq[i] * inv_i[i];
   };
   const unsigned char* sleeper = any_asleep ? asleep.data() : nullptr;
-  // Per slice of grains: the spills of the blocked force sum (contact_forces.cpp), then the
-  // sleepers' sums. Sleepers stick again (sleep.cpp): their sums are partial (pairs of two
-  // sleepers were skipped), so they are set to the zero force of sticking; with v = 0 and
-  // omega = 0 they take the rule's sticking branch and end as they were, bit for bit. The
-  // lanes over all grains beat a scalar pass over the awake list even with 61 % asleep
-  // (session 9).
   // The next step's kick and drift on the same grains, when World::advance asks for it.
   const bool ahead = kick_next_in_substrate;
   double slice_max[64] = {};
@@ -200,12 +194,18 @@ void World::Impl::substrate_and_kick() {
     if (ahead) slice_max[slice] = kick_drift_range_max(i0, i1);
   };
   auto end_of_stage = [&] {
-    spills_pending = false;
+    force_sums_finished();
     kick_done_ahead = ahead;
     if (ahead) kick_ahead_max_disp2 = *std::max_element(slice_max, slice_max + 64);
   };
-  auto prepare_sums = [&](int i0, int i1) {
-    add_spills(i0, i1);
+  // Per slice of grains: the spills of the blocked force sum, the bars' and the external
+  // forces (contact_forces.cpp), then the sleepers' sums. Sleepers stick again (sleep.cpp):
+  // their sums are partial (pairs of two sleepers were skipped), so they are set to the zero
+  // force of sticking; with v = 0 and omega = 0 they take the rule's sticking branch and end as
+  // they were, bit for bit. The lanes over all grains beat a scalar pass over the awake list
+  // even with 61 % asleep (session 9).
+  auto prepare_sums = [&](int i0, int i1, int slice) {
+    finish_force_sums(i0, i1, slice);
     if (!sleeper) return;
     for (int i = i0; i < i1; ++i) {
       const bool zero = sleeper[i] != 0;
@@ -219,7 +219,7 @@ void World::Impl::substrate_and_kick() {
     const SubstrateLanes lanes{vx, vy, om, fx, fy, tq, f_static_of, t_max_of, xi_w_of, inv_m, inv_i};
     const bool wide = wide_simd && cpu_has_avx2();
     for_grain_slices([&](int i0, int i1, int slice) {
-      prepare_sums(i0, i1);
+      prepare_sums(i0, i1, slice);
       int done = i0;
 #if defined(__x86_64__)
       if (wide) {
@@ -237,7 +237,7 @@ void World::Impl::substrate_and_kick() {
   }
 #endif
   for_grain_slices([&](int i0, int i1, int slice) {
-    prepare_sums(i0, i1);
+    prepare_sums(i0, i1, slice);
     for (int i = i0; i < i1; ++i) finish(i);
     kick_ahead(i0, i1, slice);
   });

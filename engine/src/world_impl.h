@@ -1,6 +1,7 @@
 // The World's private data, shared by the files that implement its stages.
 #pragma once
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cstdint>
 
@@ -175,10 +176,17 @@ struct World::Impl {
   void note_stuck_after_step();  // sleep.cpp: after the substrate stage of an awake-only step
   void contact_forces();         // contact_forces.cpp: grain-grain and grain-bar
   void substrate_and_kick();     // substrate.cpp: sticking rule, second half kick, rotation
-  // The blocked force sum's spills into grains [i0, i1) (whole blocks, or all grains), if the
-  // last contact_forces() left them pending; the substrate stage calls it.
-  void add_spills(int i0, int i1);
+  // contact_forces() leaves each grain's sum of its grain-grain pairs; the substrate stage then
+  // adds, on the thread that owns the grains [i0, i1) (whole blocks, or all grains), the
+  // blocked sum's spills, the bars' forces and the external ones (finish_force_sums), and after
+  // all slices sums F_bar and the largest overlap (force_sums_finished). So no thread touches
+  // another's grains between the stages.
+  void finish_force_sums(int i0, int i1, int slice);
+  void force_sums_finished();
+  void add_spills(int i0, int i1);  // if the blocked sum left spills
   bool spills_pending = false;
+  std::vector<double> bar_fn_top;            // normal force of each near_top grain on the bar (N)
+  std::array<double, 64> finish_overlap{};   // largest bar overlap of each slice (m)
 };
 
 }  // namespace pillar

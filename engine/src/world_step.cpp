@@ -4,7 +4,9 @@
 //   2. move the top bar to its place at the new step; rebuild neighbours if anything moved more
 //      than half the skin since the last rebuild;
 //   2b. choose the sleeping grains (sleep.cpp): stuck, and touching nothing that moves;
-//   3. contact forces at the new positions, with the half-step velocities and omega(t);
+//   3. contact forces at the new positions, with the half-step velocities and omega(t): the
+//      grain-grain pairs (the bars' and external forces are added at the start of stage 4, by
+//      the thread that owns each grain);
 //   4. substrate friction and sticking on the summed forces, second half kick, and the
 //      first-order rotation omega += T dt / I (the study's scheme);
 //   5. the work of the top bar.

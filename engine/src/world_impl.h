@@ -174,7 +174,7 @@ struct World::Impl {
   double kick_ahead_max_disp2 = 0;
   void choose_sleepers();        // sleep.cpp: after the drift and any rebuild
   void note_stuck_after_step();  // sleep.cpp: after the substrate stage of an awake-only step
-  void contact_forces();         // contact_forces.cpp: grain-grain and grain-bar
+  void contact_forces();         // contact_forces.cpp: the grain-grain pairs
   void substrate_and_kick();     // substrate.cpp: sticking rule, second half kick, rotation
   // contact_forces() leaves each grain's sum of its grain-grain pairs; the substrate stage then
   // adds, on the thread that owns the grains [i0, i1) (whole blocks, or all grains), the

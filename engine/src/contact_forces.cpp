@@ -199,11 +199,11 @@ void grain_grain(World::Impl& w) {
 // grains are cut into blocks of `force_block` (fixed, not per thread), and the pairs of a block
 // are those whose i lies in it (a contiguous range, the list being sorted by i). Each block
 // scatters its pairs in list order into its own grains, and into its spill buffer for grains
-// of the blocks after it. Threads take whole blocks. The bars' and external forces are added
-// next, then (World::Impl::add_spills, at the start of the substrate stage, by the thread that
-// owns the grain, which saves the threads one hand-over per step) each grain adds the spills of
-// the blocks before its own that reach it, the nearest last. Returns false (nothing done) if a
-// pair reaches beyond BlockedScratch::kMaxReachBlocks blocks.
+// of the blocks after it. Threads take whole blocks. Then, at the start of the substrate stage
+// and on the thread that owns the grain (World::Impl::finish_force_sums, which saves the
+// threads one hand-over per step), each grain adds the spills of the blocks before its own
+// that reach it, the nearest last, and then the bars' and external forces. Returns false
+// (nothing done) if a pair reaches beyond BlockedScratch::kMaxReachBlocks blocks.
 template <bool kRadiusLever, bool kDamping, bool kSleep>
 bool grain_grain_blocked(World::Impl& w) {
   GrainState& g = w.g;

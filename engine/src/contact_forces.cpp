@@ -195,55 +195,57 @@ void grain_grain(World::Impl& w) {
                                                         int(pairs.size()), w.asleep.data(), sums, w.max_overlap);
 }
 
-// From blocked_min_grains on, for any thread count (so that the bits do not depend on it):
-// grains are cut into blocks of `force_block` (fixed, not per thread), and the pairs of a block
-// are those whose i lies in it (a contiguous range, the list being sorted by i). Each block
-// scatters its pairs in list order into its own grains, and into its spill buffer for grains
-// of the blocks after it. Threads take whole blocks. Then, at the start of the substrate stage
-// and on the thread that owns the grain (World::Impl::finish_force_sums, which saves the
-// threads one hand-over per step), each grain adds the spills of the blocks before its own
-// that reach it, the nearest last, and then the bars' and external forces. Returns false
-// (nothing done) if a pair reaches beyond BlockedScratch::kMaxReachBlocks blocks.
+// The pairs of blocks [b0, b1) of the blocked sum (below), by slice s (one thread).
 template <bool kRadiusLever, bool kDamping, bool kSleep>
-bool grain_grain_blocked(World::Impl& w) {
+void scatter_blocks(World::Impl& w, int s, int b0, int b1) {
   GrainState& g = w.g;
   const ContactLaw law(w);
-  std::vector<Pair>& pairs = w.pairs.pairs();
+  Pair* pairs = w.pairs.pairs().data();
   BlockedScratch& t = w.blocked;
   const int n = g.size(), block = w.force_block;
-  const int blocks = (n + block - 1) / block;
-  if (!w.blocked_order()) return false;
-  const bool threaded = w.threaded_step();
-  const int slices = threaded ? w.thread_split().slices() : 1;
-  t.slice_overlap.assign(size_t(slices), w.max_overlap);
   double* __restrict fx = g.fx.data();
   double* __restrict fy = g.fy.data();
   double* __restrict tq = g.torque.data();
   const unsigned char* asleep = w.asleep.data();
   const bool wide = w.wide_simd && cpu_has_avx2();
-  auto scatter_blocks = [&](int s, int b0, int b1) {
-    double max_overlap = t.slice_overlap[s];
-    for (int b = b0; b < b1; ++b) {
-      const int own_end = std::min(n, (b + 1) * block);
-      std::fill(fx + b * block, fx + own_end, 0.0);
-      std::fill(fy + b * block, fy + own_end, 0.0);
-      std::fill(tq + b * block, tq + own_end, 0.0);
-      double* spill = t.spill.data() + t.spill_offset[b];  // for grains from own_end on
-      std::fill(spill, t.spill.data() + t.spill_offset[b + 1], 0.0);
-      const ForceSums sums{fx, fy, tq, own_end, spill};
-      scatter_pairs_on_cpu<kRadiusLever, kDamping, kSleep>(wide, law, pairs.data(), t.pair_start[b],
-                                                            t.pair_start[b + 1], asleep, sums, max_overlap);
-    }
-    t.slice_overlap[s] = max_overlap;
-  };
-  if (threaded) {
-    ++w.pooled_steps;
-    w.for_block_slices(scatter_blocks);
-  } else {
-    scatter_blocks(0, 0, blocks);
+  double max_overlap = t.slice_overlap[size_t(s)];
+  for (int b = b0; b < b1; ++b) {
+    const int own_end = std::min(n, (b + 1) * block);
+    std::fill(fx + b * block, fx + own_end, 0.0);
+    std::fill(fy + b * block, fy + own_end, 0.0);
+    std::fill(tq + b * block, tq + own_end, 0.0);
+    double* spill = t.spill.data() + t.spill_offset[b];  // for grains from own_end on
+    std::fill(spill, t.spill.data() + t.spill_offset[b + 1], 0.0);
+    const ForceSums sums{fx, fy, tq, own_end, spill};
+    scatter_pairs_on_cpu<kRadiusLever, kDamping, kSleep>(wide, law, pairs, t.pair_start[b], t.pair_start[b + 1],
+                                                          asleep, sums, max_overlap);
   }
+  t.slice_overlap[size_t(s)] = max_overlap;
+}
+
+// From blocked_min_grains on, for any thread count (so that the bits do not depend on it):
+// grains are cut into blocks of `force_block` (fixed, not per thread), and the pairs of a block
+// are those whose i lies in it (a contiguous range, the list being sorted by i). Each block
+// scatters its pairs in list order into its own grains, and into its spill buffer for grains
+// of the blocks after it. Threads take whole blocks. Then, at the start of the substrate stage
+// and on the thread that owns the grain (World::Impl::finish_force_sums), each grain adds the
+// spills of the blocks before its own that reach it, the nearest last, and then the bars' and
+// external forces. In a threaded step the pair loop itself runs inside the substrate stage's
+// pool job, each thread waiting at a barrier for the others' spills (World::Impl::
+// deferred_pairs): the step hands work to the threads once for both. Returns false (nothing
+// done) if a pair reaches beyond BlockedScratch::kMaxReachBlocks blocks.
+template <bool kRadiusLever, bool kDamping, bool kSleep>
+bool grain_grain_blocked(World::Impl& w) {
+  if (!w.blocked_order()) return false;
+  const bool threaded = w.threaded_step();
+  w.blocked.slice_overlap.assign(size_t(threaded ? w.thread_split().slices() : 1), 0.0);
   w.spills_pending = true;  // added by the substrate stage, on the thread of each block
-  for (double m : t.slice_overlap) w.max_overlap = std::max(w.max_overlap, m);
+  if (threaded) {  // run by the substrate stage's pool job, before its own work
+    ++w.pooled_steps;
+    w.deferred_pairs = &scatter_blocks<kRadiusLever, kDamping, kSleep>;
+  } else {
+    scatter_blocks<kRadiusLever, kDamping, kSleep>(w, 0, 0, w.force_blocks());
+  }
   return true;
 }
 
@@ -401,12 +403,14 @@ void World::Impl::finish_force_sums(int i0, int i1, int slice) {
 }
 
 void World::Impl::force_sums_finished() {
-  spills_pending = false;
   double total = 0;  // F_bar, summed in the order of near_top on any thread count
   if (bars_active)
     for (double fn : bar_fn_top) total += fn;
   bar_force = total;
   for (double m : finish_overlap) max_overlap = std::max(max_overlap, m);
+  if (spills_pending)  // the blocked sum ran: its slices' largest overlaps too
+    for (double m : blocked.slice_overlap) max_overlap = std::max(max_overlap, m);
+  spills_pending = false;
 }
 
 }  // namespace pillar

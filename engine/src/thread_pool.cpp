@@ -84,6 +84,18 @@ void ThreadPool::work(int t) {
   }
 }
 
+void SpinBarrier::arrive_and_wait() {
+  const std::uint64_t generation = generation_.load(std::memory_order_acquire);
+  // The last to arrive opens the barrier; its acquire on `arrived_` takes in what every thread
+  // wrote before arriving, and its release on `generation_` hands all of it to the waiters.
+  if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == count_) {
+    arrived_.store(0, std::memory_order_relaxed);
+    generation_.fetch_add(1, std::memory_order_release);
+    return;
+  }
+  for (int round = 0; generation_.load(std::memory_order_acquire) == generation; ++round) wait_a_little(round);
+}
+
 ThreadPool& shared_pool(int threads) {
   static std::mutex m;
   static std::map<int, std::unique_ptr<ThreadPool>> pools;

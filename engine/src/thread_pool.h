@@ -38,6 +38,21 @@ class ThreadPool {
   const std::function<void(int)>* job_ = nullptr;
 };
 
+// A barrier for the threads of one pool job (the first `count` of them): each waits, spinning
+// like the pool's workers, until all have arrived. Between two threads that is one hand-over
+// of a cache line each way at once, where ending one pool job and starting the next is two in
+// a row. reset() only while no thread is inside.
+class SpinBarrier {
+ public:
+  void reset(int count) { count_ = count; }
+  void arrive_and_wait();
+
+ private:
+  alignas(64) std::atomic<int> arrived_{0};
+  alignas(64) std::atomic<std::uint64_t> generation_{0};
+  int count_ = 1;
+};
+
 // The process's pool for a thread count (0 = all cores). Pools live until the program ends.
 ThreadPool& shared_pool(int threads);
 

@@ -233,6 +233,13 @@ void World::set_adaptive_step(bool on) {
   impl_->pool_allowed = impl_->sleep_allowed = true;
 }
 void World::set_thread_balancing(bool on) { impl_->split.set_balancing(on); }
+std::vector<int> World::blocks_per_thread() const {
+  const ThreadSplit& split = impl_->split;
+  std::vector<int> blocks;
+  if (impl_->pooled_steps == 0) return blocks;
+  for (int s = 0; s < split.slices(); ++s) blocks.push_back(split.end_block(s) - split.first_block(s));
+  return blocks;
+}
 std::int64_t World::pooled_step_count() const { return impl_->pooled_steps; }
 
 void World::set_sleeping(bool on) { impl_->sleeping = on; }

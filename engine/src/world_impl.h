@@ -105,16 +105,39 @@ struct World::Impl {
       if (t < s.slices()) s.timed(t, [&] { f(t, s.first_block(t), s.end_block(t)); });
     });
   }
+  // The pair loop of a threaded step's blocked force sum, left by contact_forces() for the
+  // substrate stage's pool job to run first (for_grain_slices): each thread sums its blocks,
+  // waits at pair_barrier for the others' spills, and goes on with its grains, so that the
+  // step ends one pool job and starts the next once instead of twice.
+  void (*deferred_pairs)(World::Impl&, int slice, int first_block, int end_block) = nullptr;
+  SpinBarrier pair_barrier;
   // f(begin, end, slice) over slices of the grains: when the step is threaded, each thread's
-  // grains are those of its blocks of the force sum.
+  // grains are those of its blocks of the force sum (after its deferred pairs, if any).
   template <class F>
   void for_grain_slices(F f) {
     const int n = g.size();
     if (!threaded_step()) {
+      if (deferred_pairs) {  // not expected (the step's threading does not change), but safe
+        deferred_pairs(*this, 0, 0, force_blocks());
+        deferred_pairs = nullptr;
+      }
       f(0, n, 0);
       return;
     }
-    for_block_slices([&](int s, int b0, int b1) { f(b0 * force_block, std::min(n, b1 * force_block), s); });
+    if (!deferred_pairs) {
+      for_block_slices([&](int s, int b0, int b1) { f(b0 * force_block, std::min(n, b1 * force_block), s); });
+      return;
+    }
+    ThreadSplit& split = thread_split();
+    pair_barrier.reset(split.slices());
+    pool->run([&](int s) {
+      if (s >= split.slices()) return;
+      const int b0 = split.first_block(s), b1 = split.end_block(s);
+      split.timed(s, [&] { deferred_pairs(*this, s, b0, b1); });
+      pair_barrier.arrive_and_wait();
+      split.timed(s, [&] { f(b0 * force_block, std::min(n, b1 * force_block), s); });
+    });
+    deferred_pairs = nullptr;
   }
   // Sleeping grains (model.md §5, exact; sleep.cpp). `forces_trusted`: the force arrays hold
   // the engine's own post-substrate sums of the last step (false for a fresh state or after an

@@ -7,10 +7,12 @@
 // agree). Another block size sums in another order, so another trajectory.
 // Prints CSV, one row per variant:
 //   variant,block,n,steps,fastest_ns,median_ns,ratio_to_one_thread,ratio_to_first,
-//   pooled_fraction,blocked,max_dx_D
+//   pooled_fraction,blocked,blocks_per_thread,max_dx_D
 // ratio_to_one_thread compares the fastest rounds with one thread of the same block size,
 // ratio_to_first with one thread of the first; blocked: the force sum ran in blocks (no pair
-// reached beyond the next block). On stderr every round.
+// reached beyond its spills); blocks_per_thread: the split at the end of the last round
+// ("6/2": six blocks on the first thread, two on the second; "-" if no step was threaded). On
+// stderr every round.
 // Usage: bench_threads [--state run.h5] [--n 1000] [--steps 20000] [--rounds 5] [--packings DIR]
 //                      [--blocks 0,512] (the default; 0 is the engine's choice by N) [--sleeping 0|1] (default 1, as the CLI
 //                      and the app run)
@@ -19,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "bench_common.h"
@@ -28,15 +31,16 @@
 namespace {
 
 struct Variant {
-  const char* name;
-  int block;  // grains per block of the force sum (part of the result: one_thread of each block is its reference)
-  int threads;
-  bool adaptive;
-  bool balancing;  // the runs of blocks moved by the clock (World::set_thread_balancing)
+  const char* name = "";
+  int block = 0;  // grains per block of the force sum (part of the result: one_thread of each block is its reference)
+  int threads = 1;
+  bool adaptive = false;
+  bool balancing = true;  // the runs of blocks moved by the clock (World::set_thread_balancing)
   std::vector<double> ns;
   double pooled_fraction = 0, max_dx_D = 0;
   bool blocked = false;
   std::vector<double> x;  // final positions (one_thread only)
+  std::string split;      // blocks per thread at the end of the last round, e.g. "6/2"
 };
 
 double median(std::vector<double> v) {
@@ -73,10 +77,19 @@ int main(int argc, char** argv) {
   n = int(start.x_m.size());
   std::vector<Variant> variants;
   for (int block : blocks) {
-    variants.push_back({"one_thread", block, 1, false, true, {}, 0, 0, false, {}});
-    variants.push_back({"two_threads_even_split", block, 2, false, false, {}, 0, 0, false, {}});
-    variants.push_back({"two_threads", block, 2, false, true, {}, 0, 0, false, {}});
-    variants.push_back({"two_threads_by_clock", block, 2, true, true, {}, 0, 0, false, {}});
+    auto variant = [&](const char* name, int threads, bool adaptive, bool balancing) {
+      Variant v;
+      v.name = name;
+      v.block = block;
+      v.threads = threads;
+      v.adaptive = adaptive;
+      v.balancing = balancing;
+      variants.push_back(v);
+    };
+    variant("one_thread", 1, false, true);
+    variant("two_threads_even_split", 2, false, false);
+    variant("two_threads", 2, false, true);
+    variant("two_threads_by_clock", 2, true, true);
   }
   for (int r = 0; r < rounds; ++r) {
     for (Variant& v : variants) {
@@ -91,6 +104,11 @@ int main(int argc, char** argv) {
       v.ns.push_back(ns);
       v.pooled_fraction = double(w.pooled_step_count()) / double(steps);
       v.blocked = w.force_sum_blocked();
+      v.split.clear();
+      for (int b : w.blocks_per_thread()) {
+        if (!v.split.empty()) v.split += '/';
+        v.split += std::to_string(b);
+      }
       Variant& one = variants[size_t(&v - variants.data()) / 4 * 4];  // this block's one_thread
       if (one.x.empty()) one.x = w.x();
       for (int i = 0; i < n; ++i)
@@ -100,14 +118,15 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("variant,block,n,steps,fastest_ns,median_ns,ratio_to_one_thread,ratio_to_first,pooled_fraction,"
-              "blocked,max_dx_D\n");
+              "blocked,blocks_per_thread,max_dx_D\n");
   const double first = *std::min_element(variants[0].ns.begin(), variants[0].ns.end());
   for (const Variant& v : variants) {
     const Variant& one = variants[size_t(&v - variants.data()) / 4 * 4];
     const double fastest = *std::min_element(v.ns.begin(), v.ns.end());
     const double one_fastest = *std::min_element(one.ns.begin(), one.ns.end());
-    std::printf("%s,%d,%d,%ld,%.2f,%.2f,%.3f,%.3f,%.3f,%d,%.3g\n", v.name, v.block, n, steps, fastest, median(v.ns),
-                one_fastest / fastest, first / fastest, v.pooled_fraction, int(v.blocked), v.max_dx_D);
+    std::printf("%s,%d,%d,%ld,%.2f,%.2f,%.3f,%.3f,%.3f,%d,%s,%.3g\n", v.name, v.block, n, steps, fastest,
+                median(v.ns), one_fastest / fastest, first / fastest, v.pooled_fraction, int(v.blocked),
+                v.split.empty() ? "-" : v.split.c_str(), v.max_dx_D);
   }
   return 0;
 }

@@ -22,7 +22,9 @@ struct Energies {
   double total() const { return kinetic_J + normal_spring_J + shear_spring_J; }
 };
 
-// Wall time spent in each stage of the step (seconds), like Box2D's profile.
+// Wall time spent in each stage of the step (seconds), like Box2D's profile. In a step on
+// several threads the pair loop runs in the substrate stage's pool job and counts there, and
+// inside World::advance so does the next step's kick and drift.
 struct StepProfile {
   double neighbour_s = 0, integrate_s = 0, contacts_s = 0, substrate_s = 0;
   long rebuilds = 0;
@@ -99,6 +101,8 @@ class World {
   // In a threaded step each thread takes a run of blocks, moved by the clock so that the threads
   // finish together (on by default); off keeps the even split (for benchmarks). Same bits.
   void set_thread_balancing(bool on);
+  // Blocks of the force sum each thread takes now, in order (empty before a threaded step).
+  std::vector<int> blocks_per_thread() const;
   std::int64_t pooled_step_count() const;  // steps whose force sum ran on more than one thread
   // Whether the last force sum ran in blocks (false below min_grains, or if some pair reached
   // beyond the next block, when the plain loop serves every thread count alike).

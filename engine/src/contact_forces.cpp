@@ -59,11 +59,13 @@ struct ContactLaw {
   const double* __restrict vy;
   const double* __restrict om;
   const double* __restrict rad;
+  const unsigned char* __restrict at_rest;
 
   explicit ContactLaw(const World::Impl& w)
       : kn(w.params.k_n_N_per_m), kt(w.params.k_t_N_per_m()), mu_over_kt(w.params.mu_grain / kt),
         dt(w.params.dt_s), gamma(w.params.normal_damping_N_s_per_m), x(w.g.x.data()), y(w.g.y.data()),
-        vx(w.g.vx.data()), vy(w.g.vy.data()), om(w.g.omega.data()), rad(w.g.radius.data()) {}
+        vx(w.g.vx.data()), vy(w.g.vy.data()), om(w.g.omega.data()), rad(w.g.radius.data()),
+        at_rest(w.g.at_rest.data()) {}
 
   template <bool kRadiusLever, bool kDamping>
   [[gnu::always_inline]] inline bool apply(Pair& c, double& max_overlap, PairForce& out) const {
@@ -85,12 +87,11 @@ struct ContactLaw {
     const double li = kRadiusLever ? rad[i] : 0.5 * r;
     const double lj = kRadiusLever ? rad[j] : 0.5 * r;
     double fn = kn * delta, ft;
-    // Tested on the loaded velocities, not on v_rel: in the study's flow about half of the
-    // contacts are at rest, in no predictable order, and a mispredicted branch that resolves
-    // right after the loads costs far less than one at the end of the chain of roots.
-    const bool at_rest = (vx[i] == 0.0) & (vy[i] == 0.0) & (om[i] == 0.0) & (vx[j] == 0.0) &
-                         (vy[j] == 0.0) & (om[j] == 0.0);
-    if (at_rest) {  // v_rel = 0, so no damping either
+    // Tested on the grains' flags (GrainState::at_rest), not on v_rel: in the study's flow about
+    // half of the contacts are at rest, in no predictable order, and a mispredicted branch that
+    // resolves right after two byte loads costs far less than one at the end of the chain of
+    // roots; a resting contact loads no velocity at all.
+    if (at_rest[i] & at_rest[j]) {  // v_rel = 0, so no damping either
       ft = shear_at_rest(c.ut_x, c.ut_y, c.ut_signed, nx, ny, kt, mu_over_kt * fn);
     } else {
       // v_rel = dv - (l_i w_i + l_j w_j) t, so v_rel . d = dv . d and v_rel . t_d =

@@ -24,6 +24,10 @@ struct GrainState {
   std::vector<double> friction_torque;  // T_max = (2/3) m g mu R (N m)
   std::vector<double> stick_omega;      // xi_omega = 4 g mu dt / (3 R) (rad/s)
   std::vector<double> ut_top, ut_bottom;  // grain-bar shear history (m), 0 without contact
+  // 1 where v = 0 and omega = 0 at the contact stage (written by the kick and drift, the last
+  // stage to change v before it): the pair loop tells a resting contact from two bytes instead
+  // of six velocities.
+  std::vector<unsigned char> at_rest;
   std::vector<Species> species;
   std::vector<int> id;
   bool has_external = false;

@@ -15,6 +15,7 @@ void GrainState::resize(int n) {
                   &radius, &mass, &inv_mass, &inv_inertia, &friction_force, &friction_torque,
                   &stick_omega, &ut_top, &ut_bottom})
     v->assign(n, 0.0);
+  at_rest.assign(n, 0);
   species.assign(n, Species::Large);
   id.assign(n, 0);
 }
@@ -274,7 +275,7 @@ std::size_t World::memory_bytes() const {
   for (const auto* v : {&g.id, &w.moving, &w.awake, &w.near_top, &w.near_bottom, &w.incidence.start,
                         &w.incidence.entries, &w.blocked.pair_start})
     bytes += capacity_bytes(*v);
-  bytes += capacity_bytes(g.species) + capacity_bytes(w.stuck) + capacity_bytes(w.asleep);
+  bytes += capacity_bytes(g.species) + capacity_bytes(g.at_rest) + capacity_bytes(w.stuck) + capacity_bytes(w.asleep);
   return bytes;
 }
 

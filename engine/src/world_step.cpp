@@ -24,12 +24,29 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// The kick and drift of grains [i0, i1), each one's squared displacement since the rebuild into
-// disp2: one loop with no control flow, which the compiler vectorizes.
-[[gnu::always_inline]] inline void kick_drift_range(double dt, double* __restrict x, double* __restrict y, double* __restrict vx,
-                      double* __restrict vy, const double* __restrict fx, const double* __restrict fy,
-                      const double* __restrict inv_m, const double* __restrict xr,
-                      const double* __restrict yr, int i0, int i1, double* __restrict disp2) {
+// The largest of d[0, n): four running maxima, so that the compares do not wait for each other
+// (one chain of them cost 4 % of the study's step).
+[[gnu::always_inline]] inline double largest_of(const double* __restrict d, int n) {
+  double m0 = 0, m1 = 0, m2 = 0, m3 = 0;
+  int k = 0;
+  for (; k + 4 <= n; k += 4) {
+    m0 = std::max(m0, d[k]);
+    m1 = std::max(m1, d[k + 1]);
+    m2 = std::max(m2, d[k + 2]);
+    m3 = std::max(m3, d[k + 3]);
+  }
+  for (; k < n; ++k) m0 = std::max(m0, d[k]);
+  return std::max(std::max(m0, m1), std::max(m2, m3));
+}
+
+// The kick and drift of grains [i0, i1), and whether each is at rest into at_rest; returns the
+// largest squared displacement since the rebuild (via disp2, n scratch entries). The loop has
+// no control flow, so the compiler vectorizes it.
+[[gnu::always_inline]] inline double kick_drift_range(double dt, double* __restrict x, double* __restrict y, double* __restrict vx,
+                      double* __restrict vy, const double* __restrict om, const double* __restrict fx,
+                      const double* __restrict fy, const double* __restrict inv_m,
+                      const double* __restrict xr, const double* __restrict yr, int i0, int i1,
+                      double* __restrict disp2, unsigned char* __restrict at_rest) {
   const double half_dt = 0.5 * dt;
   for (int i = i0; i < i1; ++i) {
     vx[i] += half_dt * fx[i] * inv_m[i];
@@ -38,17 +55,20 @@ double seconds_since(Clock::time_point t0) {
     y[i] += dt * vy[i];
     const double dx = x[i] - xr[i], dy = y[i] - yr[i];
     disp2[i - i0] = dx * dx + dy * dy;
+    at_rest[i] = (vx[i] == 0.0) & (vy[i] == 0.0) & (om[i] == 0.0);
   }
+  return largest_of(disp2, i1 - i0);
 }
 
 // The same loop vectorized four grains wide, for CPUs with AVX2 (element by element the same
 // operations, no fused multiply-add: the same bits).
 #if defined(__x86_64__)
-__attribute__((target("avx2"))) void kick_drift_range_wide(
+__attribute__((target("avx2"))) double kick_drift_range_wide(
     double dt, double* __restrict x, double* __restrict y, double* __restrict vx, double* __restrict vy,
-    const double* __restrict fx, const double* __restrict fy, const double* __restrict inv_m,
-    const double* __restrict xr, const double* __restrict yr, int i0, int i1, double* __restrict disp2) {
-  kick_drift_range(dt, x, y, vx, vy, fx, fy, inv_m, xr, yr, i0, i1, disp2);
+    const double* __restrict om, const double* __restrict fx, const double* __restrict fy,
+    const double* __restrict inv_m, const double* __restrict xr, const double* __restrict yr, int i0, int i1,
+    double* __restrict disp2, unsigned char* __restrict at_rest) {
+  return kick_drift_range(dt, x, y, vx, vy, om, fx, fy, inv_m, xr, yr, i0, i1, disp2, at_rest);
 }
 #endif
 }  // namespace
@@ -59,8 +79,10 @@ double World::Impl::kick_drift_range_max(int i0, int i1) {
   double* __restrict y = g.y.data();
   double* __restrict vx = g.vx.data();
   double* __restrict vy = g.vy.data();
+  const double* __restrict om = g.omega.data();
   const double* __restrict fx = g.fx.data();
   const double* __restrict fy = g.fy.data();
+  unsigned char* __restrict at_rest = g.at_rest.data();
   const double* __restrict inv_m = g.inv_mass.data();
   const double* __restrict xr = x_ref.data();
   const double* __restrict yr = y_ref.data();
@@ -71,13 +93,13 @@ double World::Impl::kick_drift_range_max(int i0, int i1) {
   for (int c0 = i0; c0 < i1; c0 += kChunk) {
     const int c1 = std::min(i1, c0 + kChunk);
 #if defined(__x86_64__)
-    if (wide) kick_drift_range_wide(dt, x, y, vx, vy, fx, fy, inv_m, xr, yr, c0, c1, disp2);
-    else kick_drift_range(dt, x, y, vx, vy, fx, fy, inv_m, xr, yr, c0, c1, disp2);
+    const double largest = wide ? kick_drift_range_wide(dt, x, y, vx, vy, om, fx, fy, inv_m, xr, yr, c0, c1, disp2, at_rest)
+                                : kick_drift_range(dt, x, y, vx, vy, om, fx, fy, inv_m, xr, yr, c0, c1, disp2, at_rest);
 #else
     (void)wide;
-    kick_drift_range(dt, x, y, vx, vy, fx, fy, inv_m, xr, yr, c0, c1, disp2);
+    const double largest = kick_drift_range(dt, x, y, vx, vy, om, fx, fy, inv_m, xr, yr, c0, c1, disp2, at_rest);
 #endif
-    for (int k = 0; k < c1 - c0; ++k) max_disp2 = std::max(max_disp2, disp2[k]);
+    max_disp2 = std::max(max_disp2, largest);
   }
   return max_disp2;
 }

@@ -112,6 +112,7 @@ int main(int argc, char** argv) {
     if (!kept.empty() && std::filesystem::exists(kept)) {
       pillar::TrajectoryReader in(kept);
       s = in.state(in.frame_count() - 1);
+      s.params.skin_over_D = skin_D;  // the state's own skin otherwise: --skin applies to kept states too
       std::fprintf(stderr, "N = %d: the compressed pillar from %s\n", n, kept.c_str());
     } else {
       s = bench::plastic_flow_state(packing, p);

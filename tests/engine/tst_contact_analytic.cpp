@@ -123,6 +123,25 @@ class TstContactAnalytic : public QObject {
     }
   }
 
+  // A contact of two grains at rest in translation, one of them spinning, slips: the spin alone
+  // loads the tangential spring, |F_t| = k_t (r/2) |omega| dt after one step. (The pair loop
+  // tells resting contacts by a per-grain flag; a flag that forgot omega would give F_t = 0.)
+  void spinAloneLoadsTheTangentialSpring() {
+    pillar::Params p = scenes::frictionless(2);
+    p.mu_grain = 0.5;
+    const double D = p.diameter_large_m, delta = 1e-5, omega = 2.0;
+    pillar::World w = scenes::free_grains(p, {{0.0, 0.0}, {D - delta, 0.0}});
+    w.set_velocity(0, 0, 0, omega);
+    w.step();
+    const pillar::WorldState s = w.state();
+    const double r = D - delta;  // the grains barely move in one step
+    const double ft = s.fy_N[0];  // the normal is along x: tangential is y
+    const double expected = p.k_t_N_per_m() * 0.5 * r * omega * p.dt_s;
+    QVERIFY2(std::abs(std::abs(ft) - expected) <= 1e-6 * expected,
+             qPrintable(QString("|F_t| %1, expected %2").arg(std::abs(ft)).arg(expected)));
+    QVERIFY(std::abs(s.fy_N[0] + s.fy_N[1]) <= 1e-12 * expected);
+  }
+
   // The radius lever arm (LAMMPS's) conserves angular momentum about the contact as well:
   // equal and opposite tangential forces, torques R_i F_t and R_j F_t.
   void radiusLeverArmTorques() {

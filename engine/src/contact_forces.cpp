@@ -232,7 +232,7 @@ void scatter_blocks(World::Impl& w, int s, int b0, int b1) {
 // and on the thread that owns the grain (World::Impl::finish_force_sums), each grain adds the
 // spills of the blocks before its own that reach it, the nearest last, and then the bars' and
 // external forces. In a threaded step the pair loop itself runs inside the substrate stage's
-// pool job, each thread waiting at a barrier for the others' spills (World::Impl::
+// pool job, each thread waiting for the spills of the threads before it (World::Impl::
 // deferred_pairs): the step hands work to the threads once for both. Returns false (nothing
 // done) if a pair reaches beyond BlockedScratch::kMaxReachBlocks blocks.
 template <bool kRadiusLever, bool kDamping, bool kSleep>

@@ -84,16 +84,12 @@ void ThreadPool::work(int t) {
   }
 }
 
-void SpinBarrier::arrive_and_wait() {
-  const std::uint64_t generation = generation_.load(std::memory_order_acquire);
-  // The last to arrive opens the barrier; its acquire on `arrived_` takes in what every thread
-  // wrote before arriving, and its release on `generation_` hands all of it to the waiters.
-  if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == count_) {
-    arrived_.store(0, std::memory_order_relaxed);
-    generation_.fetch_add(1, std::memory_order_release);
-    return;
-  }
-  for (int round = 0; generation_.load(std::memory_order_acquire) == generation; ++round) wait_a_little(round);
+void OrderedGate::pass(int s) {
+  // Release: what this thread wrote before passing is seen by every later thread that waits
+  // for it (acquire below).
+  passed_[s].round.store(round_, std::memory_order_release);
+  for (int earlier = 0; earlier < s; ++earlier)
+    for (int round = 0; passed_[earlier].round.load(std::memory_order_acquire) != round_; ++round) wait_a_little(round);
 }
 
 ThreadPool& shared_pool(int threads) {

@@ -38,19 +38,22 @@ class ThreadPool {
   const std::function<void(int)>* job_ = nullptr;
 };
 
-// A barrier for the threads of one pool job (the first `count` of them): each waits, spinning
-// like the pool's workers, until all have arrived. Between two threads that is one hand-over
-// of a cache line each way at once, where ending one pool job and starting the next is two in
-// a row. reset() only while no thread is inside.
-class SpinBarrier {
+// The threads of one pool job pass in order: thread s goes on once threads 0 .. s-1 have passed
+// too, and thread 0 never waits. For work where each thread needs only what the threads before
+// it wrote (the blocked force sum's spills go to later grains only). open() only while no
+// thread is inside, before each job.
+class OrderedGate {
  public:
-  void reset(int count) { count_ = count; }
-  void arrive_and_wait();
+  static constexpr int kMaxThreads = 64;
+  void open() { ++round_; }
+  void pass(int s);
 
  private:
-  alignas(64) std::atomic<int> arrived_{0};
-  alignas(64) std::atomic<std::uint64_t> generation_{0};
-  int count_ = 1;
+  struct alignas(64) Passed {
+    std::atomic<std::uint64_t> round{0};
+  };
+  Passed passed_[kMaxThreads];
+  std::uint64_t round_ = 0;  // read by the job's threads after the pool hands them the job
 };
 
 // The process's pool for a thread count (0 = all cores). Pools live until the program ends.

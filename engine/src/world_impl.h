@@ -107,10 +107,13 @@ struct World::Impl {
   }
   // The pair loop of a threaded step's blocked force sum, left by contact_forces() for the
   // substrate stage's pool job to run first (for_grain_slices): each thread sums its blocks,
-  // waits at pair_barrier for the others' spills, and goes on with its grains, so that the
-  // step ends one pool job and starts the next once instead of twice.
+  // passes pairs_passed, and goes on with its grains, so that the step ends one pool job and
+  // starts the next once instead of twice. A thread's pairs read and write only its own grains
+  // and later ones (j > i), so it must wait only for the threads before it: their pairs write
+  // spills into its grains' sums and read its grains' x and v, which its own stage then changes.
+  // The first thread never waits (with a barrier it waited whenever its pairs ended first).
   void (*deferred_pairs)(World::Impl&, int slice, int first_block, int end_block) = nullptr;
-  SpinBarrier pair_barrier;
+  OrderedGate pairs_passed;
   // f(begin, end, slice) over slices of the grains: when the step is threaded, each thread's
   // grains are those of its blocks of the force sum (after its deferred pairs, if any).
   template <class F>
@@ -129,12 +132,12 @@ struct World::Impl {
       return;
     }
     ThreadSplit& split = thread_split();
-    pair_barrier.reset(split.slices());
+    pairs_passed.open();
     pool->run([&](int s) {
       if (s >= split.slices()) return;
       const int b0 = split.first_block(s), b1 = split.end_block(s);
       split.timed(s, [&] { deferred_pairs(*this, s, b0, b1); });
-      pair_barrier.arrive_and_wait();
+      pairs_passed.pass(s);
       split.timed(s, [&] { f(b0 * force_block, std::min(n, b1 * force_block), s); });
     });
     deferred_pairs = nullptr;

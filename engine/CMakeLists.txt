@@ -5,6 +5,7 @@ add_library(pillar_engine STATIC
   src/packing_system.cpp
   src/packing_generate.cpp
   src/pair_list.cpp
+  src/pooled_run.cpp
   src/thread_pool.cpp
   src/thread_split.cpp
   src/contact_forces.cpp

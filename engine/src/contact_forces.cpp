@@ -262,6 +262,7 @@ void grain_bar(World::Impl& w, const std::vector<int>& near, int k0, int k1, dou
   const double kn = 2 * p.k_n_N_per_m, kt = 2 * p.k_t_N_per_m(), mu = p.mu_grain, dt = p.dt_s;
   const double gamma = p.normal_damping_N_s_per_m;
   const double bar_vy = side > 0 ? -p.bar_velocity_m_per_s() : 0.0;
+  double largest = max_overlap;  // a local: the slices' entries share cache lines
   for (int k = k0; k < k1; ++k) {
     const int i = near[size_t(k)];
     if (fn_out) fn_out[k] = 0.0;
@@ -272,7 +273,7 @@ void grain_bar(World::Impl& w, const std::vector<int>& near, int k0, int k1, dou
       history[i] = 0.0;
       continue;
     }
-    max_overlap = std::max(max_overlap, delta);
+    largest = std::max(largest, delta);
     // Contact point at R_i toward the bar: offset (0, side R); its velocity along x is
     // v_x + omega * (-side R). The bars do not move along x.
     const double vt = g.vx[i] - side * g.omega[i] * g.radius[i];
@@ -290,6 +291,7 @@ void grain_bar(World::Impl& w, const std::vector<int>& near, int k0, int k1, dou
     g.torque[i] += -side * g.radius[i] * ft;  // (0, side R) x (ft, 0)
     if (fn_out) fn_out[k] = fn;
   }
+  max_overlap = largest;
 }
 
 // The entries of an ascending list of grains that lie in [i0, i1).
@@ -315,6 +317,13 @@ void with_switches(bool radius_lever, bool damping, bool sleep, F f) {
 }
 
 }  // namespace
+
+World::Impl::PairBlocks World::Impl::pair_blocks_awake() const {
+  PairBlocks blocks = nullptr;
+  with_switches(params.lever_arm == LeverArm::Radius, params.normal_damping_N_s_per_m > 0, false,
+                [&](auto lever, auto damp, auto sleep) { blocks = &scatter_blocks<lever(), damp(), sleep()>; });
+  return blocks;
+}
 
 bool World::Impl::blocked_order() {
   if (!blocked_step()) return false;

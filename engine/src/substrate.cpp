@@ -136,7 +136,11 @@ bool cpu_has_avx2() {
 #endif
 }
 
-void World::Impl::substrate_and_kick() {
+// The stage on grains [i0, i1) of one slice, on its thread: the spills of the blocked force sum,
+// the bars' and the external forces (contact_forces.cpp), the sleepers' sums, the substrate rule
+// and the kicks, and with `ahead` the next step's kick and drift. Returns the largest squared
+// displacement since the rebuild that drift left (0 without it).
+double World::Impl::substrate_slice(int i0, int i1, int slice, bool ahead) {
   const double dt = params.dt_s, half_dt = 0.5 * dt;
   const double g_mu = params.gravity_m_per_s2 * params.mu_substrate;
   const bool friction = g_mu > 0.0;
@@ -186,62 +190,47 @@ void World::Impl::substrate_and_kick() {
     vy[i] += half_dt * fy[i] * inv_m[i];
     om[i] += dt * tq[i] * inv_i[i];
   };
-  const unsigned char* sleeper = any_asleep ? asleep.data() : nullptr;
-  // The next step's kick and drift on the same grains, when World::advance asks for it.
-  const bool ahead = kick_next_in_substrate;
-  double slice_max[64] = {};
-  auto kick_ahead = [&](int i0, int i1, int slice) {
-    if (ahead) slice_max[slice] = kick_drift_range_max(i0, i1);
-  };
-  auto end_of_stage = [&] {
-    force_sums_finished();
-    kick_done_ahead = ahead;
-    if (ahead) kick_ahead_max_disp2 = *std::max_element(slice_max, slice_max + 64);
-  };
-  // Per slice of grains: the spills of the blocked force sum, the bars' and the external
-  // forces (contact_forces.cpp), then the sleepers' sums. Sleepers stick again (sleep.cpp):
-  // their sums are partial (pairs of two sleepers were skipped), so they are set to the zero
-  // force of sticking; with v = 0 and omega = 0 they take the rule's sticking branch and end as
-  // they were, bit for bit. The lanes over all grains beat a scalar pass over the awake list
-  // even with 61 % asleep (session 9).
-  auto prepare_sums = [&](int i0, int i1, int slice) {
-    finish_force_sums(i0, i1, slice);
-    if (!sleeper) return;
+  // Sleepers stick again (sleep.cpp): their sums are partial (pairs of two sleepers were
+  // skipped), so they are set to the zero force of sticking; with v = 0 and omega = 0 they take
+  // the rule's sticking branch and end as they were, bit for bit. The lanes over all grains beat
+  // a scalar pass over the awake list even with 61 % asleep (session 9).
+  finish_force_sums(i0, i1, slice);
+  if (any_asleep) {
+    const unsigned char* sleeper = asleep.data();
     for (int i = i0; i < i1; ++i) {
       const bool zero = sleeper[i] != 0;
       fx[i] = zero ? 0.0 : fx[i];
       fy[i] = zero ? 0.0 : fy[i];
       tq[i] = zero ? 0.0 : tq[i];
     }
-  };
+  }
+  int done = i0;
 #if defined(__SSE2__)
   if (friction) {
     const SubstrateLanes lanes{vx, vy, om, fx, fy, tq, f_static_of, t_max_of, xi_w_of, inv_m, inv_i};
-    const bool wide = wide_simd && cpu_has_avx2();
-    for_grain_slices([&](int i0, int i1, int slice) {
-      prepare_sums(i0, i1, slice);
-      int done = i0;
 #if defined(__x86_64__)
-      if (wide) {
-        done = i0 + (i1 - i0) / 4 * 4;
-        lanes.run_wide(dt, xi_v, i0, done);
-      }
+    if (wide_simd && cpu_has_avx2()) {
+      done = i0 + (i1 - i0) / 4 * 4;
+      lanes.run_wide(dt, xi_v, i0, done);
+    }
 #endif
-      const int paired_end = done + (i1 - done) / 2 * 2;
-      lanes.run(dt, xi_v, done, paired_end);
-      for (int i = paired_end; i < i1; ++i) finish(i);
-      kick_ahead(i0, i1, slice);
-    });
-    end_of_stage();
-    return;
+    const int paired_end = done + (i1 - done) / 2 * 2;
+    lanes.run(dt, xi_v, done, paired_end);
+    done = paired_end;
   }
 #endif
-  for_grain_slices([&](int i0, int i1, int slice) {
-    prepare_sums(i0, i1, slice);
-    for (int i = i0; i < i1; ++i) finish(i);
-    kick_ahead(i0, i1, slice);
-  });
-  end_of_stage();
+  for (int i = done; i < i1; ++i) finish(i);
+  return ahead ? kick_drift_range_max(i0, i1) : 0.0;
+}
+
+void World::Impl::substrate_and_kick() {
+  // The next step's kick and drift on the same grains, when World::advance asks for it.
+  const bool ahead = kick_next_in_substrate;
+  double slice_max[64] = {};
+  for_grain_slices([&](int i0, int i1, int slice) { slice_max[slice] = substrate_slice(i0, i1, slice, ahead); });
+  force_sums_finished();
+  kick_done_ahead = ahead;
+  if (ahead) kick_ahead_max_disp2 = *std::max_element(slice_max, slice_max + 64);
 }
 
 }  // namespace pillar

@@ -84,12 +84,18 @@ void ThreadPool::work(int t) {
   }
 }
 
-void OrderedGate::pass(int s) {
+void OrderedGate::pass(int s, std::uint64_t round) {
   // Release: what this thread wrote before passing is seen by every later thread that waits
   // for it (acquire below).
-  passed_[s].round.store(round_, std::memory_order_release);
+  passed_[s].round.store(round, std::memory_order_release);
   for (int earlier = 0; earlier < s; ++earlier)
-    for (int round = 0; passed_[earlier].round.load(std::memory_order_acquire) != round_; ++round) wait_a_little(round);
+    for (int k = 0; passed_[earlier].round.load(std::memory_order_acquire) < round; ++k) wait_a_little(k);
+}
+
+void StepBarrier::arrive_and_wait(int s, int count, std::uint64_t round) {
+  arrived_[s].round.store(round, std::memory_order_release);
+  for (int other = 0; other < count; ++other)
+    for (int k = 0; other != s && arrived_[other].round.load(std::memory_order_acquire) < round; ++k) wait_a_little(k);
 }
 
 ThreadPool& shared_pool(int threads) {

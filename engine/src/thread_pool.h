@@ -46,7 +46,12 @@ class OrderedGate {
  public:
   static constexpr int kMaxThreads = 64;
   void open() { ++round_; }
-  void pass(int s);
+  void pass(int s) { pass(s, round_); }
+  // For a job that passes the gate once per step of a run (pooled_run.cpp): each thread counts
+  // the rounds itself, from round() + 1 on; skip_to() afterwards, outside any job.
+  void pass(int s, std::uint64_t round);
+  std::uint64_t round() const { return round_; }
+  void skip_to(std::uint64_t round) { round_ = round; }
 
  private:
   struct alignas(64) Passed {
@@ -54,6 +59,20 @@ class OrderedGate {
   };
   Passed passed_[kMaxThreads];
   std::uint64_t round_ = 0;  // read by the job's threads after the pool hands them the job
+};
+
+// All threads 0 .. count-1 of a job meet once per round: each goes on once every other has
+// arrived. For the run of steps in one pool job (pooled_run.cpp), where one meeting per step
+// replaces the end of one job and the start of the next (two hand-overs, one after the other).
+class StepBarrier {
+ public:
+  void arrive_and_wait(int s, int count, std::uint64_t round);
+
+ private:
+  struct alignas(64) Arrived {
+    std::atomic<std::uint64_t> round{0};
+  };
+  Arrived arrived_[OrderedGate::kMaxThreads];
 };
 
 // The process's pool for a thread count (0 = all cores). Pools live until the program ends.

@@ -42,6 +42,34 @@ class ThreadSplit {
   // Whether this step's jobs are timed (set by begin_step, read by the jobs).
   bool sampling() const { return sampling_; }
   void begin_step() { sampling_ = balancing_ && (++step_ % kSampleEvery) == 0 && slices() > 1; }
+  // For a run of steps in one pool job (pooled_run.cpp), where no thread may write the split:
+  // whether the k-th step from now (k = 1: the next) is sampled; the k of the next step whose
+  // end_step() may redraw the runs (a run of steps ends with it at the latest); and
+  // afterwards, by the caller alone, the bookkeeping of the run's steps.
+  bool samples_step(long k) const { return balancing_ && slices() > 1 && (step_ + k) % kSampleEvery == 0; }
+  long steps_to_redraw() const {
+    if (!balancing_ || slices() <= 1) return 1L << 40;
+    const long first_sampled = kSampleEvery - step_ % kSampleEvery;
+    return first_sampled + long(kLookEvery - 1 - sampled_) * kSampleEvery;
+  }
+  void finish_steps(long steps) {
+    for (long k = 0; k < steps; ++k) {
+      begin_step();
+      end_step();
+    }
+  }
+  // Times a job of slice s if `sample`.
+  template <class F>
+  void timed_if(bool sample, int slice, F f) {
+    if (!sample) {
+      f();
+      return;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    add_busy(slice, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+
   // A slice's job took `seconds` (called by that slice's thread only; each has its own line).
   void add_busy(int slice, double seconds) { busy_[size_t(slice)].seconds += seconds; }
   // After a sampled step: now and then, redraw the runs.
@@ -50,13 +78,7 @@ class ThreadSplit {
   // Times a job of slice s if this step is sampled.
   template <class F>
   void timed(int slice, F f) {
-    if (!sampling_) {
-      f();
-      return;
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    add_busy(slice, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    timed_if(sampling_, slice, f);
   }
 
  private:

@@ -244,6 +244,8 @@ std::vector<int> World::blocks_per_thread() const {
 std::int64_t World::pooled_step_count() const { return impl_->pooled_steps; }
 
 void World::set_sleeping(bool on) { impl_->sleeping = on; }
+void World::set_step_runs(bool on) { impl_->pooled_runs = on; }
+std::int64_t World::steps_in_runs() const { return impl_->steps_in_runs; }
 void World::set_wide_simd(bool on) { impl_->wide_simd = on; }
 bool World::wide_simd() const { return impl_->wide_simd && cpu_has_avx2(); }
 bool World::sleeping() const { return impl_->sleeping; }

@@ -112,7 +112,9 @@ struct World::Impl {
   // and later ones (j > i), so it must wait only for the threads before it: their pairs write
   // spills into its grains' sums and read its grains' x and v, which its own stage then changes.
   // The first thread never waits (with a barrier it waited whenever its pairs ended first).
-  void (*deferred_pairs)(World::Impl&, int slice, int first_block, int end_block) = nullptr;
+  using PairBlocks = void (*)(World::Impl&, int slice, int first_block, int end_block);
+  PairBlocks deferred_pairs = nullptr;
+  PairBlocks pair_blocks_awake() const;  // the blocked pair loop of this World, no sleepers
   OrderedGate pairs_passed;
   // f(begin, end, slice) over slices of the grains: when the step is threaded, each thread's
   // grains are those of its blocks of the force sum (after its deferred pairs, if any).
@@ -185,11 +187,21 @@ struct World::Impl {
 
   void init_from(const WorldState& s);
   double skin_m() const { return params.skin_over_D * params.diameter_large_m; }
-  void update_bar_position() {
-    bar_top_y = bar_top_y0 - params.bar_velocity_m_per_s() * params.dt_s * double(step);
+  double bar_top_y_at(std::int64_t at_step) const {
+    return bar_top_y0 - params.bar_velocity_m_per_s() * params.dt_s * double(at_step);
   }
+  void update_bar_position() { bar_top_y = bar_top_y_at(step); }
   void rebuild();
-  bool needs_rebuild(double max_disp2) const;
+  bool needs_rebuild(double max_disp2) const { return needs_rebuild_at(max_disp2, bar_top_y); }
+  bool needs_rebuild_at(double max_disp2, double bar_y) const;
+  // A run of up to max_steps threaded steps in one pool job (pooled_run.cpp), each kicking
+  // ahead; returns how many it took (0: this state cannot start one).
+  std::int64_t pooled_run(std::int64_t max_steps);
+  bool pooled_runs = true;  // set_step_runs
+  std::int64_t steps_in_runs = 0;
+  bool pooled_run_possible() const;
+  StepBarrier steps_met;          // the threads' meeting at the end of each step of a run
+  std::uint64_t steps_met_round = 0;
   // Stages of one step, in order (world_step.cpp).
   double kick_and_drift();       // returns the largest squared displacement since rebuild
   double kick_drift_range_max(int i0, int i1);  // grains [i0, i1) only, on this thread
@@ -202,6 +214,7 @@ struct World::Impl {
   void note_stuck_after_step();  // sleep.cpp: after the substrate stage of an awake-only step
   void contact_forces();         // contact_forces.cpp: the grain-grain pairs
   void substrate_and_kick();     // substrate.cpp: sticking rule, second half kick, rotation
+  double substrate_slice(int i0, int i1, int slice, bool ahead);  // its work on one slice
   // contact_forces() leaves each grain's sum of its grain-grain pairs; the substrate stage then
   // adds, on the thread that owns the grains [i0, i1) (whole blocks, or all grains), the
   // blocked sum's spills, the bars' forces and the external ones (finish_force_sums), and after

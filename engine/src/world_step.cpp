@@ -117,9 +117,9 @@ double World::Impl::kick_and_drift() {
   return *std::max_element(slice_max, slice_max + 64);
 }
 
-bool World::Impl::needs_rebuild(double max_disp2) const {
+bool World::Impl::needs_rebuild_at(double max_disp2, double bar_y) const {
   const double half_skin = 0.5 * skin_m();
-  return max_disp2 > half_skin * half_skin || std::abs(bar_top_y - bar_top_at_rebuild) > half_skin;
+  return max_disp2 > half_skin * half_skin || std::abs(bar_y - bar_top_at_rebuild) > half_skin;
 }
 
 void World::Impl::rebuild() {
@@ -195,6 +195,20 @@ void World::advance(std::int64_t n) {
       ~NoKickAhead() { w.kick_next_in_substrate = false; }
     } reset{w};
     for (std::int64_t k = 0; k < steps; ++k) {
+      // A run of steps in one pool job, where it can serve (pooled_run.cpp): every step of it
+      // kicks ahead, so it leaves the last step to step(), and the step before a watchdog check.
+      if (w.kick_done_ahead && steps - k > 2) {
+        std::int64_t limit = steps - k - 1;
+        if (watchdog_interval > 0) {
+          const std::int64_t next_check = (w.step / watchdog_interval + 1) * watchdog_interval;
+          limit = std::min(limit, next_check - 2 - w.step);
+        }
+        const std::int64_t done = w.pooled_run(limit);
+        if (done > 0) {
+          k += done - 1;
+          continue;
+        }
+      }
       const bool checked = watchdog_interval > 0 && (w.step + 1) % watchdog_interval == 0;
       w.kick_next_in_substrate = k + 1 < steps && !checked;
       step();

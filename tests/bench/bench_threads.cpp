@@ -1,7 +1,8 @@
 // bench_threads: for each block size of the force sum, one thread, two threads on every step
 // with the even split of blocks, two threads with the split moved by the clock (thread_split.h,
-// the default), and two threads chosen chunk by chunk by the clock (World::set_adaptive_step,
-// the default), from the same state in interleaved rounds, so that all see the same load on
+// the default), the same without runs of steps in one pool job (World::set_step_runs: each
+// step its own job, as before session 14), and two threads chosen chunk by chunk by the clock
+// (World::set_adaptive_step, the default), from the same state in interleaved rounds, so that all see the same load on
 // this shared machine. The trajectories of one block size must be the same bits: max_dx_D is
 // each variant's largest position difference from that block's one thread, in D (0 when they
 // agree). Another block size sums in another order, so another trajectory.
@@ -30,12 +31,15 @@
 
 namespace {
 
+constexpr size_t kPerBlock = 5;  // variants per block size, one_thread first
+
 struct Variant {
   const char* name = "";
   int block = 0;  // grains per block of the force sum (part of the result: one_thread of each block is its reference)
   int threads = 1;
   bool adaptive = false;
   bool balancing = true;  // the runs of blocks moved by the clock (World::set_thread_balancing)
+  bool step_runs = true;  // World::set_step_runs
   std::vector<double> ns;
   double pooled_fraction = 0, max_dx_D = 0;
   bool blocked = false;
@@ -77,8 +81,9 @@ int main(int argc, char** argv) {
   n = int(start.x_m.size());
   std::vector<Variant> variants;
   for (int block : blocks) {
-    auto variant = [&](const char* name, int threads, bool adaptive, bool balancing) {
+    auto variant = [&](const char* name, int threads, bool adaptive, bool balancing, bool step_runs = true) {
       Variant v;
+      v.step_runs = step_runs;
       v.name = name;
       v.block = block;
       v.threads = threads;
@@ -89,6 +94,7 @@ int main(int argc, char** argv) {
     variant("one_thread", 1, false, true);
     variant("two_threads_even_split", 2, false, false);
     variant("two_threads", 2, false, true);
+    variant("two_threads_no_runs", 2, false, true, false);
     variant("two_threads_by_clock", 2, true, true);
   }
   for (int r = 0; r < rounds; ++r) {
@@ -97,6 +103,7 @@ int main(int argc, char** argv) {
       w.set_threads(v.threads, 1000, v.block);
       w.set_adaptive_step(v.adaptive);
       w.set_thread_balancing(v.balancing);
+      w.set_step_runs(v.step_runs);
       w.set_sleeping(sleeping);
       const auto t0 = std::chrono::steady_clock::now();
       w.advance(steps);
@@ -109,7 +116,7 @@ int main(int argc, char** argv) {
         if (!v.split.empty()) v.split += '/';
         v.split += std::to_string(b);
       }
-      Variant& one = variants[size_t(&v - variants.data()) / 4 * 4];  // this block's one_thread
+      Variant& one = variants[size_t(&v - variants.data()) / kPerBlock * kPerBlock];  // this block's one_thread
       if (one.x.empty()) one.x = w.x();
       for (int i = 0; i < n; ++i)
         v.max_dx_D = std::max(v.max_dx_D, std::abs(w.x()[i] - one.x[i]) / start.params.diameter_large_m);
@@ -121,7 +128,7 @@ int main(int argc, char** argv) {
               "blocked,blocks_per_thread,max_dx_D\n");
   const double first = *std::min_element(variants[0].ns.begin(), variants[0].ns.end());
   for (const Variant& v : variants) {
-    const Variant& one = variants[size_t(&v - variants.data()) / 4 * 4];
+    const Variant& one = variants[size_t(&v - variants.data()) / kPerBlock * kPerBlock];
     const double fastest = *std::min_element(v.ns.begin(), v.ns.end());
     const double one_fastest = *std::min_element(one.ns.begin(), one.ns.end());
     std::printf("%s,%d,%d,%ld,%.2f,%.2f,%.3f,%.3f,%.3f,%d,%s,%.3g\n", v.name, v.block, n, steps, fastest,

@@ -116,6 +116,43 @@ class TstDeterminism : public QObject {
     }
   }
 
+  // Within advance() threaded steps go in runs of one pool job each (pooled_run.cpp): the
+  // threads meet once per step and each decides from the same numbers when the run ends (a
+  // rebuild due, the split's redraw, a watchdog check, the last step). With runs and without,
+  // on two threads and on three, the trajectory is the same bit for bit, also F_bar and the
+  // bar's work, which thread 0 sums inside the run; and the runs did serve most steps.
+  void stepRunsChangeNothing() {
+    const pillar::Params p = scenes::fast_compression(300);
+    for (int threads : {2, 3}) {
+      std::vector<pillar::WorldState> ends;
+      std::vector<std::int64_t> in_runs;
+      std::vector<long> rebuilds;  // the same steps rebuild: a run ends when one is due
+      for (bool runs : {false, true}) {
+        pillar::World w(p, scenes::pillar_packing(300, 5));
+        w.set_threads(threads, 0, 32, 0);
+        w.set_adaptive_step(false);
+        w.set_sleeping(false);
+        w.set_step_runs(runs);
+        for (int k = 0; k < 6000; k += 1300) w.advance(std::min(1300, 6000 - k));
+        QCOMPARE(w.pooled_step_count(), std::int64_t(6000));
+        in_runs.push_back(w.steps_in_runs());
+        rebuilds.push_back(w.profile().rebuilds);
+        ends.push_back(w.state());
+      }
+      QCOMPARE(in_runs[0], std::int64_t(0));
+      QVERIFY2(in_runs[1] > 4000, qPrintable(QString::number(in_runs[1])));
+      QVERIFY2(rebuilds[0] >= 5, qPrintable(QString::number(rebuilds[0])));
+      QCOMPARE(rebuilds[1], rebuilds[0]);
+      QVERIFY(same_state(ends[0], ends[1]));
+      QCOMPARE(ends[0].bar_force_N, ends[1].bar_force_N);
+      QVERIFY(std::memcmp(&ends[0].bar_work_J, &ends[1].bar_work_J, sizeof(double)) == 0);
+      QVERIFY(std::memcmp(ends[0].x_m.data(), ends[1].x_m.data(), 300 * sizeof(double)) == 0);
+      QVERIFY(std::memcmp(ends[0].omega_rad_per_s.data(), ends[1].omega_rad_per_s.data(), 300 * sizeof(double)) == 0);
+      QVERIFY(std::memcmp(ends[0].torque_N_m.data(), ends[1].torque_N_m.data(), 300 * sizeof(double)) == 0);
+      QCOMPARE(ends[0].contacts.size(), ends[1].contacts.size());
+    }
+  }
+
   // The default thread choice (World::set_adaptive_step): advance() gives chunks of 1000
   // steps to the pool or to one thread by the clock. The first chunk always runs on the pool and
   // the second on one thread (each option is measured before any choice), so a run of 5000

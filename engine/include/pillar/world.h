@@ -101,6 +101,11 @@ class World {
   // In a threaded step each thread takes a run of blocks, moved by the clock so that the threads
   // finish together (on by default); off keeps the even split (for benchmarks). Same bits.
   void set_thread_balancing(bool on);
+  // Within advance(), threaded steps in runs of one pool job each, the threads meeting once per
+  // step instead of handing the step back and forth (on by default; off for benchmarks and
+  // tst_determinism). Same bits.
+  void set_step_runs(bool on);
+  std::int64_t steps_in_runs() const;  // steps of this World that ran in such runs
   // Blocks of the force sum each thread takes now, in order (empty before a threaded step).
   std::vector<int> blocks_per_thread() const;
   std::int64_t pooled_step_count() const;  // steps whose force sum ran on more than one thread

@@ -1,0 +1,121 @@
+// A run of threaded steps in one pool job. A threaded step otherwise costs the threads three
+// hand-overs one after the other: the pool's start of the job, the ordered gate after the pairs
+// (thread s waits for threads 0 .. s-1), and the end of the job, after which the caller does the
+// step's serial part before starting the next job. In a run, the threads meet once at the end
+// of each step (StepBarrier) and go on by themselves: one meeting, whose two directions overlap,
+// instead of the end of one job and the start of the next. Each thread computes the run's
+// shared decisions (the largest displacement, whether a rebuild is due, whether a step is
+// sampled for the split) from the same numbers, so they agree without telling each other, and
+// the serial part that is left (the step count, the bar's place, F_bar and its work) is thread
+// 0's, done where no other thread reads what it writes: the gate orders it before any other
+// thread's substrate stage, the only reader of the bar's place.
+//
+// The operations on each grain and each pair are those of World::step, in the same order, so
+// the bits are the same (tst_determinism runs with and without runs).
+#include <algorithm>
+#include <chrono>
+
+#include "world_impl.h"
+
+namespace pillar {
+
+bool World::Impl::pooled_run_possible() const {
+  if (!pooled_runs || !kick_done_ahead || any_asleep || !threaded_step() || !blocks_valid || !blocked.reach_ok)
+    return false;
+  // choose_sleepers() must have nothing to do in the run's steps (see sleepers_idle_steps).
+  const bool possible = sleeping_can_happen() && forces_trusted;
+  return !(possible && sample_sleepers);
+}
+
+std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
+  if (max_steps < 2 || !pooled_run_possible()) return 0;
+  // The sleepers' choice acts again once its pause is over: the run ends before.
+  if (sleeping_can_happen() && forces_trusted && sleep_allowed) max_steps = std::min<std::int64_t>(max_steps, sleep_pause_steps);
+  ThreadSplit& s = thread_split();
+  max_steps = std::min<std::int64_t>(max_steps, s.steps_to_redraw());
+  if (max_steps < 2) return 0;
+  const std::int64_t first_step = step + 1;
+  if (needs_rebuild_at(kick_ahead_max_disp2, bar_top_y_at(first_step))) return 0;  // step() rebuilds first
+
+  // The state each step of World::step would leave before its pairs (contact_forces): the
+  // slices' largest overlaps are kept as running maxima over the run, folded in at its end.
+  kick_done_ahead = false;
+  const int slices = s.slices();
+  blocked.slice_overlap.assign(size_t(slices), 0.0);
+  finish_overlap.fill(0.0);
+  bar_fn_top.resize(near_top.size());
+  spills_pending = true;
+  const PairBlocks pairs_of = pair_blocks_awake();
+  const std::uint64_t gate_round = pairs_passed.round(), meet_round = steps_met_round;
+  const int n = g.size();
+  struct alignas(64) Reach {
+    double disp2[2] = {0, 0};  // by the step's parity: a thread reads the others' after meeting
+  };
+  Reach reach[OrderedGate::kMaxThreads];
+  std::int64_t steps_done = 0;
+  double last_disp2 = 0;
+  using Clock = std::chrono::steady_clock;
+  double pairs_s = 0, rest_s = 0;
+
+  pool->run([&](int t) {
+    if (t >= slices) return;
+    const int b0 = s.first_block(t), b1 = s.end_block(t);
+    const int i0 = b0 * force_block, i1 = std::min(n, b1 * force_block);
+    for (std::int64_t k = 1; k <= max_steps; ++k) {
+      const bool sample = s.samples_step(k);
+      Clock::time_point t0;
+      if (t == 0) {  // World::step's start: the step count and the bar's place
+        t0 = Clock::now();
+        ++step;
+        update_bar_position();
+        ++pooled_steps;
+      }
+      s.timed_if(sample, t, [&] { pairs_of(*this, t, b0, b1); });
+      Clock::time_point t1;
+      if (t == 0) t1 = Clock::now();
+      pairs_passed.pass(t, gate_round + std::uint64_t(k));
+      double disp2 = 0;
+      s.timed_if(sample, t, [&] { disp2 = substrate_slice(i0, i1, t, true); });
+      reach[t].disp2[k & 1] = disp2;
+      steps_met.arrive_and_wait(t, slices, meet_round + std::uint64_t(k));
+      double largest = 0;
+      for (int other = 0; other < slices; ++other) largest = std::max(largest, reach[other].disp2[k & 1]);
+      if (t == 0) {  // World::step's end: F_bar in the order of near_top, and its work
+        double total = 0;
+        if (bars_active)
+          for (double fn : bar_fn_top) total += fn;
+        bar_force = total;
+        bar_work += bar_force * params.bar_velocity_m_per_s() * params.dt_s;  // as World::step
+        sleepable_grain_steps += sleepable_count;
+        const Clock::time_point t2 = Clock::now();
+        pairs_s += std::chrono::duration<double>(t1 - t0).count();
+        rest_s += std::chrono::duration<double>(t2 - t1).count();
+      }
+      // The next step would rebuild first: the run ends, the same way on every thread.
+      if (k == max_steps || needs_rebuild_at(largest, bar_top_y_at(first_step + k))) {
+        if (t == 0) {
+          steps_done = k;
+          last_disp2 = largest;
+        }
+        return;
+      }
+    }
+  });
+
+  // The end of the run's last step, as World::step leaves it.
+  force_sums_finished();  // the last F_bar again, and the run's largest overlaps
+  kick_done_ahead = true;
+  kick_ahead_max_disp2 = last_disp2;
+  forces_trusted = true;
+  moving_valid = false;
+  sleep_pause_steps = int(std::max<std::int64_t>(0, sleep_pause_steps - steps_done));
+  pairs_passed.skip_to(gate_round + std::uint64_t(steps_done));
+  steps_met_round = meet_round + std::uint64_t(steps_done);
+  s.finish_steps(steps_done);
+  steps_in_runs += steps_done;
+  profile.contacts_s += pairs_s;
+  profile.substrate_s += rest_s;
+  return steps_done;
+}
+
+}  // namespace pillar

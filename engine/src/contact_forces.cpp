@@ -363,7 +363,8 @@ void World::Impl::add_spills(int i0, int i1) {
   double* __restrict fy = g.fy.data();
   double* __restrict tq = g.torque.data();
   for (int b = i0 / block; b * block < i1; ++b) {
-    const int first = b * block, own_end = std::min(n, first + block);
+    // The grains of block b within [i0, i1) (a run of steps splits a block, pooled_run.cpp).
+    const int first = std::max(i0, b * block), own_end = std::min({n, (b + 1) * block, i1});
     for (int a = std::max(0, b - BlockedScratch::kMaxReachBlocks); a < b; ++a) {
       const int end = std::min(own_end, t.spill_end[a]);
       if (end <= first) continue;
@@ -392,13 +393,13 @@ void World::Impl::contact_forces() {
   finish_overlap.fill(0.0);
 }
 
-void World::Impl::finish_force_sums(int i0, int i1, int slice) {
+void World::Impl::finish_force_sums(int i0, int i1, int slice, const StepPlace& place) {
   add_spills(i0, i1);
   const unsigned char* sleepers = any_asleep ? asleep.data() : nullptr;
   if (bars_active) {
     double& overlap = finish_overlap[size_t(slice)];
     const auto [t0, t1] = entries_within(near_top, i0, i1);
-    grain_bar(*this, near_top, t0, t1, bar_top_y, +1, g.ut_top, sleepers, bar_fn_top.data(), overlap);
+    grain_bar(*this, near_top, t0, t1, place.bar_top_y, +1, g.ut_top, sleepers, place.bar_fn_top, overlap);
     const auto [b0, b1] = entries_within(near_bottom, i0, i1);
     grain_bar(*this, near_bottom, b0, b1, bar_bottom_y, -1, g.ut_bottom, sleepers, nullptr, overlap);
   }

@@ -7,8 +7,9 @@
 // shared decisions (the largest displacement, whether a rebuild is due, whether a step is
 // sampled for the split) from the same numbers, so they agree without telling each other, and
 // the serial part that is left (the step count, the bar's place, F_bar and its work) is thread
-// 0's, done where no other thread reads what it writes: the gate orders it before any other
-// thread's substrate stage, the only reader of the bar's place.
+// 0's, done where no other thread reads what it writes (each thread computes the bar's place
+// for its own substrate stage). A later thread does the substrate stage of the grains no
+// earlier thread's pairs reach before it waits at the gate for those pairs, and the rest after.
 //
 // The operations on each grain and each pair are those of World::step, in the same order, so
 // the bits are the same (tst_determinism runs with and without runs).
@@ -44,6 +45,7 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
   blocked.slice_overlap.assign(size_t(slices), 0.0);
   finish_overlap.fill(0.0);
   bar_fn_top.resize(near_top.size());
+  bar_fn_top_odd.resize(near_top.size());
   spills_pending = true;
   const PairBlocks pairs_of = pair_blocks_awake();
   const std::uint64_t gate_round = pairs_passed.round(), meet_round = steps_met_round;
@@ -61,6 +63,11 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
     if (t >= slices) return;
     const int b0 = s.first_block(t), b1 = s.end_block(t);
     const int i0 = b0 * force_block, i1 = std::min(n, b1 * force_block);
+    // The slice's grains that the pairs of earlier slices reach ([i0, reached)) need their
+    // spills and must keep x and v until those pairs are done; the others do not wait.
+    int reached = i0;
+    for (int b = 0; b < b0; ++b) reached = std::max(reached, blocked.spill_end[size_t(b)]);
+    reached = std::min(reached, i1);
     for (std::int64_t k = 1; k <= max_steps; ++k) {
       const bool sample = s.samples_step(k);
       Clock::time_point t0;
@@ -73,9 +80,15 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
       s.timed_if(sample, t, [&] { pairs_of(*this, t, b0, b1); });
       Clock::time_point t1;
       if (t == 0) t1 = Clock::now();
-      pairs_passed.pass(t, gate_round + std::uint64_t(k));
+      // The bar's place computed here (thread 0 moves bar_top_y), its forces in this step's half.
+      std::vector<double>& fn_top = (k & 1) ? bar_fn_top_odd : bar_fn_top;
+      const StepPlace place{bar_top_y_at(first_step + k - 1), fn_top.data()};
+      pairs_passed.arrive(t, gate_round + std::uint64_t(k));
       double disp2 = 0;
-      s.timed_if(sample, t, [&] { disp2 = substrate_slice(i0, i1, t, true); });
+      if (reached < i1) s.timed_if(sample, t, [&] { disp2 = substrate_slice(reached, i1, t, true, place); });
+      pairs_passed.wait_for_earlier(t, gate_round + std::uint64_t(k));
+      if (reached > i0)
+        s.timed_if(sample, t, [&] { disp2 = std::max(disp2, substrate_slice(i0, reached, t, true, place)); });
       reach[t].disp2[k & 1] = disp2;
       steps_met.arrive_and_wait(t, slices, meet_round + std::uint64_t(k));
       double largest = 0;
@@ -83,7 +96,7 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
       if (t == 0) {  // World::step's end: F_bar in the order of near_top, and its work
         double total = 0;
         if (bars_active)
-          for (double fn : bar_fn_top) total += fn;
+          for (double fn : fn_top) total += fn;
         bar_force = total;
         bar_work += bar_force * params.bar_velocity_m_per_s() * params.dt_s;  // as World::step
         sleepable_grain_steps += sleepable_count;
@@ -103,6 +116,7 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
   });
 
   // The end of the run's last step, as World::step leaves it.
+  if (steps_done & 1) bar_fn_top.swap(bar_fn_top_odd);  // the last step's forces
   force_sums_finished();  // the last F_bar again, and the run's largest overlaps
   kick_done_ahead = true;
   kick_ahead_max_disp2 = last_disp2;

@@ -136,11 +136,11 @@ bool cpu_has_avx2() {
 #endif
 }
 
-// The stage on grains [i0, i1) of one slice, on its thread: the spills of the blocked force sum,
+// The stage on grains [i0, i1) of one slice (or a part of one), on its thread: the spills of the blocked force sum,
 // the bars' and the external forces (contact_forces.cpp), the sleepers' sums, the substrate rule
 // and the kicks, and with `ahead` the next step's kick and drift. Returns the largest squared
 // displacement since the rebuild that drift left (0 without it).
-double World::Impl::substrate_slice(int i0, int i1, int slice, bool ahead) {
+double World::Impl::substrate_slice(int i0, int i1, int slice, bool ahead, const StepPlace& place) {
   const double dt = params.dt_s, half_dt = 0.5 * dt;
   const double g_mu = params.gravity_m_per_s2 * params.mu_substrate;
   const bool friction = g_mu > 0.0;
@@ -194,7 +194,7 @@ double World::Impl::substrate_slice(int i0, int i1, int slice, bool ahead) {
   // skipped), so they are set to the zero force of sticking; with v = 0 and omega = 0 they take
   // the rule's sticking branch and end as they were, bit for bit. The lanes over all grains beat
   // a scalar pass over the awake list even with 61 % asleep (session 9).
-  finish_force_sums(i0, i1, slice);
+  finish_force_sums(i0, i1, slice, place);
   if (any_asleep) {
     const unsigned char* sleeper = asleep.data();
     for (int i = i0; i < i1; ++i) {
@@ -227,7 +227,8 @@ void World::Impl::substrate_and_kick() {
   // The next step's kick and drift on the same grains, when World::advance asks for it.
   const bool ahead = kick_next_in_substrate;
   double slice_max[64] = {};
-  for_grain_slices([&](int i0, int i1, int slice) { slice_max[slice] = substrate_slice(i0, i1, slice, ahead); });
+  const StepPlace place = this_step_place();
+  for_grain_slices([&](int i0, int i1, int slice) { slice_max[slice] = substrate_slice(i0, i1, slice, ahead, place); });
   force_sums_finished();
   kick_done_ahead = ahead;
   if (ahead) kick_ahead_max_disp2 = *std::max_element(slice_max, slice_max + 64);

@@ -84,10 +84,13 @@ void ThreadPool::work(int t) {
   }
 }
 
-void OrderedGate::pass(int s, std::uint64_t round) {
-  // Release: what this thread wrote before passing is seen by every later thread that waits
+void OrderedGate::arrive(int s, std::uint64_t round) {
+  // Release: what this thread wrote before arriving is seen by every later thread that waits
   // for it (acquire below).
   passed_[s].round.store(round, std::memory_order_release);
+}
+
+void OrderedGate::wait_for_earlier(int s, std::uint64_t round) {
   for (int earlier = 0; earlier < s; ++earlier)
     for (int k = 0; passed_[earlier].round.load(std::memory_order_acquire) < round; ++k) wait_a_little(k);
 }

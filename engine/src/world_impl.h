@@ -202,6 +202,14 @@ struct World::Impl {
   bool pooled_run_possible() const;
   StepBarrier steps_met;          // the threads' meeting at the end of each step of a run
   std::uint64_t steps_met_round = 0;
+  // The top bar's place in this step, and where its grains' normal forces go: bar_top_y and
+  // bar_fn_top, except in a run of steps (pooled_run.cpp), whose thread 0 moves the bar while
+  // the others work and sums one step's forces while the others write the next's.
+  struct StepPlace {
+    double bar_top_y;
+    double* bar_fn_top;
+  };
+  StepPlace this_step_place() { return {bar_top_y, bar_fn_top.data()}; }
   // Stages of one step, in order (world_step.cpp).
   double kick_and_drift();       // returns the largest squared displacement since rebuild
   double kick_drift_range_max(int i0, int i1);  // grains [i0, i1) only, on this thread
@@ -214,17 +222,18 @@ struct World::Impl {
   void note_stuck_after_step();  // sleep.cpp: after the substrate stage of an awake-only step
   void contact_forces();         // contact_forces.cpp: the grain-grain pairs
   void substrate_and_kick();     // substrate.cpp: sticking rule, second half kick, rotation
-  double substrate_slice(int i0, int i1, int slice, bool ahead);  // its work on one slice
+  double substrate_slice(int i0, int i1, int slice, bool ahead, const StepPlace& place);  // on one slice
   // contact_forces() leaves each grain's sum of its grain-grain pairs; the substrate stage then
   // adds, on the thread that owns the grains [i0, i1) (whole blocks, or all grains), the
   // blocked sum's spills, the bars' forces and the external ones (finish_force_sums), and after
   // all slices sums F_bar and the largest overlap (force_sums_finished). So no thread touches
   // another's grains between the stages.
-  void finish_force_sums(int i0, int i1, int slice);
+  void finish_force_sums(int i0, int i1, int slice, const StepPlace& place);
   void force_sums_finished();
   void add_spills(int i0, int i1);  // if the blocked sum left spills
   bool spills_pending = false;
   std::vector<double> bar_fn_top;            // normal force of each near_top grain on the bar (N)
+  std::vector<double> bar_fn_top_odd;        // the same for the odd steps of a run
   std::array<double, 64> finish_overlap{};   // largest bar overlap of each slice (m)
 };
 

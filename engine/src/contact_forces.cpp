@@ -209,7 +209,7 @@ void scatter_blocks(World::Impl& w, int s, int b0, int b1) {
   double* __restrict tq = g.torque.data();
   const unsigned char* asleep = w.asleep.data();
   const bool wide = w.wide_simd && cpu_has_avx2();
-  double max_overlap = t.slice_overlap[size_t(s)];
+  double max_overlap = t.slice_overlap[s];
   for (int b = b0; b < b1; ++b) {
     const int own_end = std::min(n, (b + 1) * block);
     std::fill(fx + b * block, fx + own_end, 0.0);
@@ -221,7 +221,7 @@ void scatter_blocks(World::Impl& w, int s, int b0, int b1) {
     scatter_pairs_on_cpu<kRadiusLever, kDamping, kSleep>(wide, law, pairs, t.pair_start[b], t.pair_start[b + 1],
                                                           asleep, sums, max_overlap);
   }
-  t.slice_overlap[size_t(s)] = max_overlap;
+  t.slice_overlap[s] = max_overlap;
 }
 
 // From blocked_min_grains on, for any thread count (so that the bits do not depend on it):
@@ -239,7 +239,7 @@ template <bool kRadiusLever, bool kDamping, bool kSleep>
 bool grain_grain_blocked(World::Impl& w) {
   if (!w.blocked_order()) return false;
   const bool threaded = w.threaded_step();
-  w.blocked.slice_overlap.assign(size_t(threaded ? w.thread_split().slices() : 1), 0.0);
+  w.blocked.slice_overlap.clear(threaded ? w.thread_split().slices() : 1);
   w.spills_pending = true;  // added by the substrate stage, on the thread of each block
   if (threaded) {  // run by the substrate stage's pool job, before its own work
     ++w.pooled_steps;
@@ -390,14 +390,14 @@ void World::Impl::contact_forces() {
                   grain_grain<lever(), damp(), sleep()>(*this);
                 });
   bar_fn_top.resize(near_top.size());
-  finish_overlap.fill(0.0);
+  finish_overlap.clear(pool ? pool->size() : 1);
 }
 
 void World::Impl::finish_force_sums(int i0, int i1, int slice, const StepPlace& place) {
   add_spills(i0, i1);
   const unsigned char* sleepers = any_asleep ? asleep.data() : nullptr;
   if (bars_active) {
-    double& overlap = finish_overlap[size_t(slice)];
+    double& overlap = finish_overlap[slice];
     const auto [t0, t1] = entries_within(near_top, i0, i1);
     grain_bar(*this, near_top, t0, t1, place.bar_top_y, +1, g.ut_top, sleepers, place.bar_fn_top, overlap);
     const auto [b0, b1] = entries_within(near_bottom, i0, i1);
@@ -418,9 +418,9 @@ void World::Impl::force_sums_finished() {
   if (bars_active)
     for (double fn : bar_fn_top) total += fn;
   bar_force = total;
-  for (double m : finish_overlap) max_overlap = std::max(max_overlap, m);
+  max_overlap = std::max(max_overlap, finish_overlap.largest());
   if (spills_pending)  // the blocked sum ran: its slices' largest overlaps too
-    for (double m : blocked.slice_overlap) max_overlap = std::max(max_overlap, m);
+    max_overlap = std::max(max_overlap, blocked.slice_overlap.largest());
   spills_pending = false;
 }
 

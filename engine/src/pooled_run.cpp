@@ -6,9 +6,9 @@
 // instead of the end of one job and the start of the next. Each thread computes the run's
 // shared decisions (the largest displacement, whether a rebuild is due, whether a step is
 // sampled for the split) from the same numbers, so they agree without telling each other, and
-// the serial part that is left (the step count, the bar's place, F_bar and its work) is thread
-// 0's, done where no other thread reads what it writes (each thread computes the bar's place
-// for its own substrate stage). A later thread does the substrate stage of the grains no
+// the serial part that is left (F_bar in the order of near_top and its work) is thread 0's,
+// summed into locals that no other thread reads (each thread computes the bar's place for its
+// own substrate stage; the step count and the bar are set after the run). A later thread does the substrate stage of the grains no
 // earlier thread's pairs reach before it waits at the gate for those pairs, and the rest after.
 //
 // The operations on each grain and each pair are those of World::step, in the same order, so
@@ -42,8 +42,8 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
   // slices' largest overlaps are kept as running maxima over the run, folded in at its end.
   kick_done_ahead = false;
   const int slices = s.slices();
-  blocked.slice_overlap.assign(size_t(slices), 0.0);
-  finish_overlap.fill(0.0);
+  blocked.slice_overlap.clear(slices);
+  finish_overlap.clear(slices);
   bar_fn_top.resize(near_top.size());
   bar_fn_top_odd.resize(near_top.size());
   spills_pending = true;
@@ -58,6 +58,10 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
   double last_disp2 = 0;
   using Clock = std::chrono::steady_clock;
   double pairs_s = 0, rest_s = 0;
+  // Thread 0's running sums, written back after the run: members next to ones the other threads
+  // read in every step (near_top, x_ref, the bars) would move their cache line between the
+  // cores each time.
+  double work_J = bar_work;
 
   pool->run([&](int t) {
     if (t >= slices) return;
@@ -71,12 +75,7 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
     for (std::int64_t k = 1; k <= max_steps; ++k) {
       const bool sample = s.samples_step(k);
       Clock::time_point t0;
-      if (t == 0) {  // World::step's start: the step count and the bar's place
-        t0 = Clock::now();
-        ++step;
-        update_bar_position();
-        ++pooled_steps;
-      }
+      if (t == 0) t0 = Clock::now();
       s.timed_if(sample, t, [&] { pairs_of(*this, t, b0, b1); });
       Clock::time_point t1;
       if (t == 0) t1 = Clock::now();
@@ -97,9 +96,7 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
         double total = 0;
         if (bars_active)
           for (double fn : fn_top) total += fn;
-        bar_force = total;
-        bar_work += bar_force * params.bar_velocity_m_per_s() * params.dt_s;  // as World::step
-        sleepable_grain_steps += sleepable_count;
+        work_J += total * params.bar_velocity_m_per_s() * params.dt_s;  // as World::step
         const Clock::time_point t2 = Clock::now();
         pairs_s += std::chrono::duration<double>(t1 - t0).count();
         rest_s += std::chrono::duration<double>(t2 - t1).count();
@@ -116,6 +113,11 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
   });
 
   // The end of the run's last step, as World::step leaves it.
+  step += steps_done;
+  update_bar_position();
+  pooled_steps += steps_done;
+  sleepable_grain_steps += sleepable_count * steps_done;
+  bar_work = work_J;
   if (steps_done & 1) bar_fn_top.swap(bar_fn_top_odd);  // the last step's forces
   force_sums_finished();  // the last F_bar again, and the run's largest overlaps
   kick_done_ahead = true;

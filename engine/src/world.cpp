@@ -272,7 +272,7 @@ std::size_t World::memory_bytes() const {
                         &g.ext_fy, &g.ext_torque, &g.radius, &g.mass, &g.inv_mass, &g.inv_inertia,
                         &g.friction_force, &g.friction_torque, &g.stick_omega,
                         &g.ut_top, &g.ut_bottom, &w.x_ref, &w.y_ref, &w.blocked.spill,
-                        &w.blocked.slice_overlap})
+                        &w.bar_fn_top, &w.bar_fn_top_odd})
     bytes += capacity_bytes(*v);
   for (const auto* v : {&g.id, &w.moving, &w.awake, &w.near_top, &w.near_bottom, &w.incidence.start,
                         &w.incidence.entries, &w.blocked.pair_start})

@@ -21,6 +21,30 @@ struct PairForce {
   double fx, fy, torque_i, torque_j;
 };
 
+// The largest overlap each slice of a threaded step met (m), each on its own cache line: the
+// slices write theirs at the same time.
+class SliceOverlaps {
+ public:
+  static constexpr int kSlices = 64;
+  double& operator[](int slice) { return entries_[size_t(slice)].overlap; }
+  void clear(int slices) {  // before a step (or run) of `slices` slices
+    used_ = slices;
+    for (int s = 0; s < slices; ++s) entries_[size_t(s)].overlap = 0;
+  }
+  double largest() const {
+    double m = 0;
+    for (int s = 0; s < used_; ++s) m = std::max(m, entries_[size_t(s)].overlap);
+    return m;
+  }
+
+ private:
+  struct alignas(64) Entry {
+    double overlap = 0;
+  };
+  std::array<Entry, kSlices> entries_{};
+  int used_ = kSlices;
+};
+
 // Scratch of the blocked force sum (contact_forces.cpp).
 struct BlockedScratch {
   // A block's pairs may reach grains of this many blocks after its own (its spill covers them).
@@ -33,7 +57,7 @@ struct BlockedScratch {
   std::vector<int> spill_end;
   std::vector<std::size_t> spill_offset;  // (blocks + 1)
   std::vector<double> spill;
-  std::vector<double> slice_overlap;
+  SliceOverlaps slice_overlap;  // of the pairs
 };
 
 // Whether this CPU has AVX2 (substrate.cpp); the build itself assumes SSE2 only.
@@ -234,7 +258,7 @@ struct World::Impl {
   bool spills_pending = false;
   std::vector<double> bar_fn_top;            // normal force of each near_top grain on the bar (N)
   std::vector<double> bar_fn_top_odd;        // the same for the odd steps of a run
-  std::array<double, 64> finish_overlap{};   // largest bar overlap of each slice (m)
+  SliceOverlaps finish_overlap;              // largest bar overlap of each slice
 };
 
 }  // namespace pillar

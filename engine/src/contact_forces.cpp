@@ -262,7 +262,7 @@ void grain_bar(World::Impl& w, const std::vector<int>& near, int k0, int k1, dou
   const double kn = 2 * p.k_n_N_per_m, kt = 2 * p.k_t_N_per_m(), mu = p.mu_grain, dt = p.dt_s;
   const double gamma = p.normal_damping_N_s_per_m;
   const double bar_vy = side > 0 ? -p.bar_velocity_m_per_s() : 0.0;
-  double largest = max_overlap;  // a local: the slices' entries share cache lines
+  double largest = max_overlap;  // a local, not a store through the reference at every contact
   for (int k = k0; k < k1; ++k) {
     const int i = near[size_t(k)];
     if (fn_out) fn_out[k] = 0.0;

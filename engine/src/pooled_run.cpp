@@ -8,8 +8,9 @@
 // sampled for the split) from the same numbers, so they agree without telling each other, and
 // the serial part that is left (F_bar in the order of near_top and its work) is thread 0's,
 // summed into locals that no other thread reads (each thread computes the bar's place for its
-// own substrate stage; the step count and the bar are set after the run). A later thread does the substrate stage of the grains no
-// earlier thread's pairs reach before it waits at the gate for those pairs, and the rest after.
+// own substrate stage; the step count and the bar are set after the run). A later thread does
+// the substrate stage of the grains no earlier thread's pairs reach before it waits at the gate
+// for those pairs, and the rest after.
 //
 // The operations on each grain and each pair are those of World::step, in the same order, so
 // the bits are the same (tst_determinism runs with and without runs).
@@ -23,7 +24,8 @@ namespace pillar {
 bool World::Impl::pooled_run_possible() const {
   if (!pooled_runs || !kick_done_ahead || any_asleep || !threaded_step() || !blocks_valid || !blocked.reach_ok)
     return false;
-  // choose_sleepers() must have nothing to do in the run's steps (see sleepers_idle_steps).
+  // choose_sleepers() must have nothing to do in the run's steps: no count of the sleepable
+  // grains due, and (pooled_run) no choice acting before the run ends.
   const bool possible = sleeping_can_happen() && forces_trusted;
   return !(possible && sample_sleepers);
 }
@@ -79,7 +81,8 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
       s.timed_if(sample, t, [&] { pairs_of(*this, t, b0, b1); });
       Clock::time_point t1;
       if (t == 0) t1 = Clock::now();
-      // The bar's place computed here (thread 0 moves bar_top_y), its forces in this step's half.
+      // The bar's place in this step (bar_top_y is set after the run), and its grains' forces
+      // into this step's array of the two.
       std::vector<double>& fn_top = (k & 1) ? bar_fn_top_odd : bar_fn_top;
       const StepPlace place{bar_top_y_at(first_step + k - 1), fn_top.data()};
       pairs_passed.arrive(t, gate_round + std::uint64_t(k));

@@ -136,10 +136,10 @@ bool cpu_has_avx2() {
 #endif
 }
 
-// The stage on grains [i0, i1) of one slice (or a part of one), on its thread: the spills of the blocked force sum,
-// the bars' and the external forces (contact_forces.cpp), the sleepers' sums, the substrate rule
-// and the kicks, and with `ahead` the next step's kick and drift. Returns the largest squared
-// displacement since the rebuild that drift left (0 without it).
+// The stage on grains [i0, i1) of one slice (or a part of one), on its thread: the spills of the
+// blocked force sum, the bars' and the external forces (contact_forces.cpp), the sleepers' sums,
+// the substrate rule and the kicks, and with `ahead` the next step's kick and drift. Returns the
+// largest squared displacement since the rebuild that drift left (0 without it).
 double World::Impl::substrate_slice(int i0, int i1, int slice, bool ahead, const StepPlace& place) {
   const double dt = params.dt_s, half_dt = 0.5 * dt;
   const double g_mu = params.gravity_m_per_s2 * params.mu_substrate;

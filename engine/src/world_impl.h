@@ -227,8 +227,8 @@ struct World::Impl {
   StepBarrier steps_met;          // the threads' meeting at the end of each step of a run
   std::uint64_t steps_met_round = 0;
   // The top bar's place in this step, and where its grains' normal forces go: bar_top_y and
-  // bar_fn_top, except in a run of steps (pooled_run.cpp), whose thread 0 moves the bar while
-  // the others work and sums one step's forces while the others write the next's.
+  // bar_fn_top, except in a run of steps (pooled_run.cpp), which sets bar_top_y only after the
+  // run and whose thread 0 sums one step's forces while the others write the next's.
   struct StepPlace {
     double bar_top_y;
     double* bar_fn_top;
@@ -248,10 +248,10 @@ struct World::Impl {
   void substrate_and_kick();     // substrate.cpp: sticking rule, second half kick, rotation
   double substrate_slice(int i0, int i1, int slice, bool ahead, const StepPlace& place);  // on one slice
   // contact_forces() leaves each grain's sum of its grain-grain pairs; the substrate stage then
-  // adds, on the thread that owns the grains [i0, i1) (whole blocks, or all grains), the
-  // blocked sum's spills, the bars' forces and the external ones (finish_force_sums), and after
-  // all slices sums F_bar and the largest overlap (force_sums_finished). So no thread touches
-  // another's grains between the stages.
+  // adds, on the thread that owns the grains [i0, i1) (whole blocks, all grains, or in a run of
+  // steps a part of a slice), the blocked sum's spills, the bars' forces and the external ones
+  // (finish_force_sums), and after all slices sums F_bar and the largest overlap
+  // (force_sums_finished). So no thread touches another's grains between the stages.
   void finish_force_sums(int i0, int i1, int slice, const StepPlace& place);
   void force_sums_finished();
   void add_spills(int i0, int i1);  // if the blocked sum left spills

@@ -46,14 +46,13 @@ class OrderedGate {
  public:
   static constexpr int kMaxThreads = 64;
   void open() { ++round_; }
-  void pass(int s) { pass(s, round_); }
-  // For a job that passes the gate once per step of a run (pooled_run.cpp): each thread counts
-  // the rounds itself, from round() + 1 on; skip_to() afterwards, outside any job.
-  void pass(int s, std::uint64_t round) {
-    arrive(s, round);
-    wait_for_earlier(s, round);
+  void pass(int s) {
+    arrive(s, round_);
+    wait_for_earlier(s, round_);
   }
-  // pass() in two halves, for a thread with work between (pooled_run.cpp).
+  // pass() in two halves, for a thread with work between, in a job that passes the gate once
+  // per step of a run (pooled_run.cpp): each thread counts the rounds itself, from round() + 1
+  // on; skip_to() afterwards, outside any job.
   void arrive(int s, std::uint64_t round);
   void wait_for_earlier(int s, std::uint64_t round);
   std::uint64_t round() const { return round_; }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "tail_room.h"
+
 namespace pillar {
 
 void PairList::rebuild(const std::vector<double>& x, const std::vector<double>& y,
@@ -39,6 +41,9 @@ void PairList::rebuild(const std::vector<double>& x, const std::vector<double>& 
       pairs_.push_back(p);
     }
   }
+  // Room after the last pair: the last thread's stream of pairs would read on into the next
+  // allocation (tail_room.h). The list is rebuilt rarely, so the copy costs little.
+  reserve_with_tail_room(pairs_, pairs_.size());
 }
 
 std::vector<ContactRecord> PairList::records() const {

@@ -9,6 +9,7 @@
 #include <immintrin.h>
 #endif
 
+#include "per_grain_order.h"
 #include "world_impl.h"
 
 namespace pillar {
@@ -82,12 +83,14 @@ struct SubstrateLanes {
   // build assumes SSE2 only). The same operations per lane, and no fused multiply-add, so the
   // same bits as run() and `finish` (tst_determinism compares the two). Why: the root and the
   // division, computed for every grain, occupy the core's one divider, which serves four
-  // lanes in about the time it serves two.
-  __attribute__((target("avx2"))) void run_wide(double dt, double xi_v, int i0, int i1) const {
+  // lanes in about the time it serves two. Grains [i0, i1), i1 - i0 a multiple of 4, from the
+  // top down with `descending` (each grain is on its own, so the order changes no bit).
+  __attribute__((target("avx2"))) void run_wide(double dt, double xi_v, int i0, int i1, bool descending) const {
     const __m256d half_dt = _mm256_set1_pd(0.5 * dt), dt2 = _mm256_set1_pd(dt);
     const __m256d xi_v2 = _mm256_set1_pd(xi_v * xi_v);
     const __m256d sign = _mm256_set1_pd(-0.0);
-    for (int i = i0; i < i1; i += 4) {
+    const int step = descending ? -4 : 4;
+    for (int done = 0, i = descending ? i1 - 4 : i0; done < i1 - i0; done += 4, i += step) {
       __m256d v_x = _mm256_loadu_pd(vx + i), v_y = _mm256_loadu_pd(vy + i);
       __m256d f_x = _mm256_loadu_pd(fx + i), f_y = _mm256_loadu_pd(fy + i);
       const __m256d fs = _mm256_loadu_pd(f_static + i);
@@ -210,8 +213,11 @@ double World::Impl::substrate_slice(int i0, int i1, int slice, bool ahead, const
     const SubstrateLanes lanes{vx, vy, om, fx, fy, tq, f_static_of, t_max_of, xi_w_of, inv_m, inv_i};
 #if defined(__x86_64__)
     if (wide_simd && cpu_has_avx2()) {
+      // Inward (per_grain_order.h): the lower half up, the upper half down.
       done = i0 + (i1 - i0) / 4 * 4;
-      lanes.run_wide(dt, xi_v, i0, done);
+      const int middle = inward_middle(i0, done);
+      lanes.run_wide(dt, xi_v, i0, middle, false);
+      lanes.run_wide(dt, xi_v, middle, done, true);
     }
 #endif
     const int paired_end = done + (i1 - done) / 2 * 2;

@@ -13,8 +13,11 @@ namespace pillar {
 void GrainState::resize(int n) {
   for (auto* v : {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &ext_fx, &ext_fy, &ext_torque,
                   &radius, &mass, &inv_mass, &inv_inertia, &friction_force, &friction_torque,
-                  &stick_omega, &ut_top, &ut_bottom})
+                  &stick_omega, &ut_top, &ut_bottom}) {
+    reserve_with_tail_room(*v, size_t(n));
     v->assign(n, 0.0);
+  }
+  reserve_with_tail_room(at_rest, size_t(n));
   at_rest.assign(n, 0);
   species.assign(n, Species::Large);
   id.assign(n, 0);

@@ -9,6 +9,7 @@
 #include "incidence.h"
 #include "pair_list.h"
 #include "step_choice.h"
+#include "tail_room.h"
 #include "thread_pool.h"
 #include "thread_split.h"
 #include "pillar/params.h"

@@ -13,7 +13,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
+#include "per_grain_order.h"
 #include "world_impl.h"
 
 namespace pillar {
@@ -60,15 +64,39 @@ double seconds_since(Clock::time_point t0) {
   return largest_of(disp2, i1 - i0);
 }
 
-// The same loop vectorized four grains wide, for CPUs with AVX2 (element by element the same
-// operations, no fused multiply-add: the same bits).
+// The same loop four grains at a time in AVX2 lanes, for CPUs that have them: grains [i0, i1)
+// (i1 - i0 a multiple of 4), upward or from the top down (per_grain_order.h). Lane by lane the
+// operations of kick_drift_range, with no fused multiply-add, so the same bits; the largest
+// displacement is a maximum, exact in any order, and like std::max it passes over a NaN.
 #if defined(__x86_64__)
-__attribute__((target("avx2"))) double kick_drift_range_wide(
+__attribute__((target("avx2"))) double kick_drift_lanes(
     double dt, double* __restrict x, double* __restrict y, double* __restrict vx, double* __restrict vy,
     const double* __restrict om, const double* __restrict fx, const double* __restrict fy,
     const double* __restrict inv_m, const double* __restrict xr, const double* __restrict yr, int i0, int i1,
-    double* __restrict disp2, unsigned char* __restrict at_rest) {
-  return kick_drift_range(dt, x, y, vx, vy, om, fx, fy, inv_m, xr, yr, i0, i1, disp2, at_rest);
+    bool descending, unsigned char* __restrict at_rest) {
+  const __m256d half_dt = _mm256_set1_pd(0.5 * dt), dt4 = _mm256_set1_pd(dt), zero = _mm256_setzero_pd();
+  __m256d largest = zero;
+  const int step = descending ? -4 : 4;
+  for (int k = 0, i = descending ? i1 - 4 : i0; k < i1 - i0; k += 4, i += step) {
+    const __m256d im = _mm256_loadu_pd(inv_m + i);
+    const __m256d v_x = _mm256_add_pd(_mm256_loadu_pd(vx + i), _mm256_mul_pd(_mm256_mul_pd(half_dt, _mm256_loadu_pd(fx + i)), im));
+    const __m256d v_y = _mm256_add_pd(_mm256_loadu_pd(vy + i), _mm256_mul_pd(_mm256_mul_pd(half_dt, _mm256_loadu_pd(fy + i)), im));
+    const __m256d p_x = _mm256_add_pd(_mm256_loadu_pd(x + i), _mm256_mul_pd(dt4, v_x));
+    const __m256d p_y = _mm256_add_pd(_mm256_loadu_pd(y + i), _mm256_mul_pd(dt4, v_y));
+    _mm256_storeu_pd(vx + i, v_x);
+    _mm256_storeu_pd(vy + i, v_y);
+    _mm256_storeu_pd(x + i, p_x);
+    _mm256_storeu_pd(y + i, p_y);
+    const __m256d dx = _mm256_sub_pd(p_x, _mm256_loadu_pd(xr + i)), dy = _mm256_sub_pd(p_y, _mm256_loadu_pd(yr + i));
+    largest = _mm256_max_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), largest);
+    const __m256d rest = _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(v_x, zero, _CMP_EQ_OQ), _mm256_cmp_pd(v_y, zero, _CMP_EQ_OQ)),
+                                       _mm256_cmp_pd(_mm256_loadu_pd(om + i), zero, _CMP_EQ_OQ));
+    const int bits = _mm256_movemask_pd(rest);
+    for (int lane = 0; lane < 4; ++lane) at_rest[i + lane] = (bits >> lane) & 1;
+  }
+  alignas(32) double lanes[4];
+  _mm256_store_pd(lanes, largest);
+  return std::max(std::max(lanes[0], lanes[1]), std::max(lanes[2], lanes[3]));
 }
 #endif
 }  // namespace
@@ -86,20 +114,22 @@ double World::Impl::kick_drift_range_max(int i0, int i1) {
   const double* __restrict inv_m = g.inv_mass.data();
   const double* __restrict xr = x_ref.data();
   const double* __restrict yr = y_ref.data();
-  const bool wide = wide_simd && cpu_has_avx2();
   constexpr int kChunk = 256;
   double disp2[kChunk];
   double max_disp2 = 0;
-  for (int c0 = i0; c0 < i1; c0 += kChunk) {
-    const int c1 = std::min(i1, c0 + kChunk);
+  int first_left = i0;  // [first_left, i1) is left to the loop below
 #if defined(__x86_64__)
-    const double largest = wide ? kick_drift_range_wide(dt, x, y, vx, vy, om, fx, fy, inv_m, xr, yr, c0, c1, disp2, at_rest)
-                                : kick_drift_range(dt, x, y, vx, vy, om, fx, fy, inv_m, xr, yr, c0, c1, disp2, at_rest);
-#else
-    (void)wide;
-    const double largest = kick_drift_range(dt, x, y, vx, vy, om, fx, fy, inv_m, xr, yr, c0, c1, disp2, at_rest);
+  if (wide_simd && cpu_has_avx2()) {  // inward (per_grain_order.h), the last few grains below
+    const int lanes_end = i0 + (i1 - i0) / 4 * 4, middle = inward_middle(i0, lanes_end);
+    max_disp2 = kick_drift_lanes(dt, x, y, vx, vy, om, fx, fy, inv_m, xr, yr, i0, middle, false, at_rest);
+    max_disp2 = std::max(max_disp2, kick_drift_lanes(dt, x, y, vx, vy, om, fx, fy, inv_m, xr, yr, middle, lanes_end,
+                                                     true, at_rest));
+    first_left = lanes_end;
+  }
 #endif
-    max_disp2 = std::max(max_disp2, largest);
+  for (int c0 = first_left; c0 < i1; c0 += kChunk) {
+    const int c1 = std::min(i1, c0 + kChunk);
+    max_disp2 = std::max(max_disp2, kick_drift_range(dt, x, y, vx, vy, om, fx, fy, inv_m, xr, yr, c0, c1, disp2, at_rest));
   }
   return max_disp2;
 }
@@ -125,6 +155,8 @@ bool World::Impl::needs_rebuild_at(double max_disp2, double bar_y) const {
 void World::Impl::rebuild() {
   const double skin = skin_m();
   pairs.rebuild(g.x, g.y, g.radius, skin);
+  reserve_with_tail_room(x_ref, g.x.size());
+  reserve_with_tail_room(y_ref, g.y.size());
   x_ref = g.x;
   y_ref = g.y;
   bar_top_at_rebuild = bar_top_y;

@@ -2,8 +2,11 @@
 // with the even split of blocks, two threads with the split moved by the clock (thread_split.h,
 // the default), the same without runs of steps in one pool job (World::set_step_runs: each
 // step its own job, as before session 14), and two threads chosen chunk by chunk by the clock
-// (World::set_adaptive_step, the default), from the same state in interleaved rounds, so that all see the same load on
-// this shared machine. The trajectories of one block size must be the same bits: max_dx_D is
+// (World::set_adaptive_step, the default), and one thread pinned to each CPU of the process
+// (one_thread_on_cpu<c>), from the same state in interleaved rounds, so that all see the same
+// load on this shared machine. The pinned rows matter on a VM: its vCPUs need not be equally
+// fast (in session 15 one ran the engine 1.35x slower than the other), and two threads can at
+// best add the two rates, which stderr prints as the ideal two-thread figure. The trajectories of one block size must be the same bits: max_dx_D is
 // each variant's largest position difference from that block's one thread, in D (0 when they
 // agree). Another block size sums in another order, so another trajectory.
 // Prints CSV, one row per variant:
@@ -19,6 +22,9 @@
 //                      and the app run)
 // --state: start from the last frame of a trajectory (e.g. the study's protocol, sleeping on as
 // there); without it, the N pillar compressed with S = 1000 to strain 0.02, timed at S = 1000.
+#include <pthread.h>
+#include <sched.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -31,8 +37,6 @@
 
 namespace {
 
-constexpr size_t kPerBlock = 5;  // variants per block size, one_thread first
-
 struct Variant {
   const char* name = "";
   int block = 0;  // grains per block of the force sum (part of the result: one_thread of each block is its reference)
@@ -40,6 +44,8 @@ struct Variant {
   bool adaptive = false;
   bool balancing = true;  // the runs of blocks moved by the clock (World::set_thread_balancing)
   bool step_runs = true;  // World::set_step_runs
+  int cpu = -1;           // pinned to this CPU (one thread), -1: where the scheduler puts it
+  size_t one = 0;         // index of this block size's one_thread, the reference of its bits
   std::vector<double> ns;
   double pooled_fraction = 0, max_dx_D = 0;
   bool blocked = false;
@@ -50,6 +56,32 @@ struct Variant {
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// Runs f with the calling thread pinned to `cpu` (-1: not pinned), then restores its CPUs.
+template <class F>
+void on_cpu(int cpu, F f) {
+  if (cpu < 0) {
+    f();
+    return;
+  }
+  cpu_set_t before, only;
+  pthread_getaffinity_np(pthread_self(), sizeof before, &before);
+  CPU_ZERO(&only);
+  CPU_SET(cpu, &only);
+  pthread_setaffinity_np(pthread_self(), sizeof only, &only);
+  f();
+  pthread_setaffinity_np(pthread_self(), sizeof before, &before);
+}
+
+// The CPUs this process may run on, in order.
+std::vector<int> allowed_cpus() {
+  cpu_set_t set;
+  std::vector<int> cpus;
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return cpus;
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &set)) cpus.push_back(c);
+  return cpus;
 }
 
 }  // namespace
@@ -79,11 +111,20 @@ int main(int argc, char** argv) {
     start = bench::at_bar_speedup(bench::plastic_flow_state(bench::cached_packing(n, 1, dir), p), 1000);
   }
   n = int(start.x_m.size());
+  // The pool's workers start now, before any pinning, which they would otherwise inherit.
+  pillar::World(start).set_threads(2);
+  const std::vector<int> cpus = allowed_cpus();
+  std::vector<std::string> pinned_names;
+  for (int c : cpus) pinned_names.push_back("one_thread_on_cpu" + std::to_string(c));
   std::vector<Variant> variants;
   for (int block : blocks) {
-    auto variant = [&](const char* name, int threads, bool adaptive, bool balancing, bool step_runs = true) {
+    const size_t one = variants.size();
+    auto variant = [&](const char* name, int threads, bool adaptive, bool balancing, bool step_runs = true,
+                       int cpu = -1) {
       Variant v;
       v.step_runs = step_runs;
+      v.cpu = cpu;
+      v.one = one;
       v.name = name;
       v.block = block;
       v.threads = threads;
@@ -96,6 +137,8 @@ int main(int argc, char** argv) {
     variant("two_threads", 2, false, true);
     variant("two_threads_no_runs", 2, false, true, false);
     variant("two_threads_by_clock", 2, true, true);
+    for (size_t c = 0; c < cpus.size() && cpus.size() > 1; ++c)
+      variant(pinned_names[c].c_str(), 1, false, true, true, cpus[c]);
   }
   for (int r = 0; r < rounds; ++r) {
     for (Variant& v : variants) {
@@ -105,9 +148,12 @@ int main(int argc, char** argv) {
       w.set_thread_balancing(v.balancing);
       w.set_step_runs(v.step_runs);
       w.set_sleeping(sleeping);
-      const auto t0 = std::chrono::steady_clock::now();
-      w.advance(steps);
-      const double ns = 1e9 * bench::seconds_since(t0) / double(steps) / double(n);
+      double ns = 0;
+      on_cpu(v.cpu, [&] {
+        const auto t0 = std::chrono::steady_clock::now();
+        w.advance(steps);
+        ns = 1e9 * bench::seconds_since(t0) / double(steps) / double(n);
+      });
       v.ns.push_back(ns);
       v.pooled_fraction = double(w.pooled_step_count()) / double(steps);
       v.blocked = w.force_sum_blocked();
@@ -116,7 +162,7 @@ int main(int argc, char** argv) {
         if (!v.split.empty()) v.split += '/';
         v.split += std::to_string(b);
       }
-      Variant& one = variants[size_t(&v - variants.data()) / kPerBlock * kPerBlock];  // this block's one_thread
+      Variant& one = variants[v.one];
       if (one.x.empty()) one.x = w.x();
       for (int i = 0; i < n; ++i)
         v.max_dx_D = std::max(v.max_dx_D, std::abs(w.x()[i] - one.x[i]) / start.params.diameter_large_m);
@@ -126,14 +172,27 @@ int main(int argc, char** argv) {
   }
   std::printf("variant,block,n,steps,fastest_ns,median_ns,ratio_to_one_thread,ratio_to_first,pooled_fraction,"
               "blocked,blocks_per_thread,max_dx_D\n");
-  const double first = *std::min_element(variants[0].ns.begin(), variants[0].ns.end());
+  auto fastest_of = [](const Variant& v) { return *std::min_element(v.ns.begin(), v.ns.end()); };
+  const double first = fastest_of(variants[0]);
   for (const Variant& v : variants) {
-    const Variant& one = variants[size_t(&v - variants.data()) / kPerBlock * kPerBlock];
-    const double fastest = *std::min_element(v.ns.begin(), v.ns.end());
-    const double one_fastest = *std::min_element(one.ns.begin(), one.ns.end());
+    const double fastest = fastest_of(v), one_fastest = fastest_of(variants[v.one]);
     std::printf("%s,%d,%d,%ld,%.2f,%.2f,%.3f,%.3f,%.3f,%d,%s,%.3g\n", v.name, v.block, n, steps, fastest,
                 median(v.ns), one_fastest / fastest, first / fastest, v.pooled_fraction, int(v.blocked),
                 v.split.empty() ? "-" : v.split.c_str(), v.max_dx_D);
+  }
+  // Two threads can at best run at the sum of the CPUs' rates, each alone.
+  for (const Variant& one : variants) {
+    if (&one != &variants[one.one]) continue;  // once per block size
+    double rate = 0;  // grain-steps per ns
+    const Variant* two = nullptr;
+    for (const Variant& v : variants) {
+      if (v.one != one.one) continue;
+      if (v.cpu >= 0) rate += 1.0 / fastest_of(v);
+      if (!std::strcmp(v.name, "two_threads")) two = &v;
+    }
+    if (rate > 0 && two)
+      std::fprintf(stderr, "blocks of %d: the CPUs alone add up to %.2f ns per grain-step; two_threads %.2f (%.0f %% of that)\n",
+                   one.block, 1.0 / rate, fastest_of(*two), 100 / (rate * fastest_of(*two)));
   }
   return 0;
 }

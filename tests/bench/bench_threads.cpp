@@ -6,9 +6,10 @@
 // (one_thread_on_cpu<c>), from the same state in interleaved rounds, so that all see the same
 // load on this shared machine. The pinned rows matter on a VM: its vCPUs need not be equally
 // fast (in session 15 one ran the engine 1.35x slower than the other), and two threads can at
-// best add the two rates, which stderr prints as the ideal two-thread figure. The trajectories of one block size must be the same bits: max_dx_D is
-// each variant's largest position difference from that block's one thread, in D (0 when they
-// agree). Another block size sums in another order, so another trajectory.
+// best add the two rates, which stderr prints as the ideal two-thread figure. The
+// trajectories of one block size must be the same bits: max_dx_D is each variant's largest
+// position difference from that block's one thread, in D (0 when they agree). Another block
+// size sums in another order, so another trajectory.
 // Prints CSV, one row per variant:
 //   variant,block,n,steps,fastest_ns,median_ns,ratio_to_one_thread,ratio_to_first,
 //   pooled_fraction,blocked,blocks_per_thread,max_dx_D

@@ -12,4 +12,13 @@ namespace pillar {
 // Where the upward half of [i0, i1) ends, on a multiple of 4 grains from i0 (the lanes' width).
 inline int inward_middle(int i0, int i1) { return i0 + (i1 - i0) / 8 * 4; }
 
+// run(a, b, descending) over [i0, i1) (i1 - i0 a multiple of 4) inward: the lower half up, then
+// the upper half down.
+template <class Run>
+void run_inward(int i0, int i1, Run run) {
+  const int middle = inward_middle(i0, i1);
+  run(i0, middle, false);
+  run(middle, i1, true);
+}
+
 }  // namespace pillar

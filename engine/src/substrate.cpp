@@ -213,11 +213,8 @@ double World::Impl::substrate_slice(int i0, int i1, int slice, bool ahead, const
     const SubstrateLanes lanes{vx, vy, om, fx, fy, tq, f_static_of, t_max_of, xi_w_of, inv_m, inv_i};
 #if defined(__x86_64__)
     if (wide_simd && cpu_has_avx2()) {
-      // Inward (per_grain_order.h): the lower half up, the upper half down.
       done = i0 + (i1 - i0) / 4 * 4;
-      const int middle = inward_middle(i0, done);
-      lanes.run_wide(dt, xi_v, i0, middle, false);
-      lanes.run_wide(dt, xi_v, middle, done, true);
+      run_inward(i0, done, [&](int a, int b, bool descending) { lanes.run_wide(dt, xi_v, a, b, descending); });
     }
 #endif
     const int paired_end = done + (i1 - done) / 2 * 2;

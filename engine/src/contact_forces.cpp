@@ -19,13 +19,19 @@ namespace {
 // So neither v_t nor 1/r^2 is formed: the root waits only for the loads, and the core's one
 // divider has one division per contact less to do. One root serves the rotation and the
 // Coulomb test (|F_t| = k_t |u|), with no branch on sliding.
+// kSignBySelect: the sign of u taken by copysign (a select, and a branch on a = 0 that is never
+// taken) instead of a branch on the sign of a; the same bits. Which is faster depends on the
+// list's length (kSignBySelectMinPairs, below), not on the physics alone.
+template <bool kSignBySelect>
 [[gnu::always_inline]] inline double shear_update(double& ux, double& uy, double& us, double v_rel_td, double dx,
                                                 double dy, double nx, double ny, double inv_r, double dt,
                                                 double kt, double cap_over_kt) {
   const double a = (dx * uy - dy * ux) + dt * v_rel_td;
   const double b = dx * ux + dy * uy;
   const double length = std::min(std::sqrt(a * a + b * b) * inv_r, cap_over_kt);
-  const double signed_u = a > 0.0 ? length : (a < 0.0 ? -length : 0.0);
+  double signed_u;
+  if constexpr (kSignBySelect) signed_u = a != 0.0 ? std::copysign(length, a) : 0.0;
+  else signed_u = a > 0.0 ? length : (a < 0.0 ? -length : 0.0);
   ux = -signed_u * ny;
   uy = signed_u * nx;
   us = signed_u;
@@ -67,7 +73,7 @@ struct ContactLaw {
         vx(w.g.vx.data()), vy(w.g.vy.data()), om(w.g.omega.data()), rad(w.g.radius.data()),
         at_rest(w.g.at_rest.data()) {}
 
-  template <bool kRadiusLever, bool kDamping>
+  template <bool kRadiusLever, bool kDamping, bool kSignBySelect>
   [[gnu::always_inline]] inline bool apply(Pair& c, double& max_overlap, PairForce& out) const {
     const int i = c.i, j = c.j;
     const double dx = x[i] - x[j], dy = y[i] - y[j];
@@ -101,7 +107,7 @@ struct ContactLaw {
       if constexpr (kDamping) fn = std::max(0.0, fn - gamma * (dvx * dx + dvy * dy) * inv_r);
       const double spin_r = kRadiusLever ? (li * om[i] + lj * om[j]) * r : 0.5 * (om[i] + om[j]) * r2;
       const double v_rel_td = (dvy * dx - dvx * dy) - spin_r;
-      ft = shear_update(c.ut_x, c.ut_y, c.ut_signed, v_rel_td, dx, dy, nx, ny, inv_r, dt, kt, mu_over_kt * fn);
+      ft = shear_update<kSignBySelect>(c.ut_x, c.ut_y, c.ut_signed, v_rel_td, dx, dy, nx, ny, inv_r, dt, kt, mu_over_kt * fn);
     }
     // F on i = F_n n + F_t t, with t = (-ny, nx). Torque on i: (-l_i n) x (F_t t) = -l_i F_t;
     // on j: (l_j n) x (-F_t t) = -l_j F_t. Equal for the study's lever arm.
@@ -124,7 +130,7 @@ struct ForceSums {
 // kSleep: pairs of two sleepers (sleep.cpp) are skipped; the sums of sleepers are then partial,
 // and the substrate stage resets them to the zero force of their sticking. An awake grain's sum
 // is untouched by the skip, so it is the same to the last bit.
-template <bool kRadiusLever, bool kDamping, bool kSleep>
+template <bool kRadiusLever, bool kDamping, bool kSleep, bool kSignBySelect>
 [[gnu::always_inline]] inline void scatter_pairs(const ContactLaw& law, Pair* pairs, int k0, int k1,
                                                  const unsigned char* asleep, const ForceSums& out,
                                                  double& max_overlap) {
@@ -136,7 +142,7 @@ template <bool kRadiusLever, bool kDamping, bool kSleep>
   for (int k = k0; k < k1; ++k) {
     Pair& c = pairs[k];
     if (kSleep && (asleep[c.i] & asleep[c.j])) continue;
-    if (!law.apply<kRadiusLever, kDamping>(c, largest, f)) continue;
+    if (!law.apply<kRadiusLever, kDamping, kSignBySelect>(c, largest, f)) continue;
     fx[c.i] += f.fx;
     fy[c.i] += f.fy;
     tq[c.i] -= f.torque_i;
@@ -158,31 +164,46 @@ template <bool kRadiusLever, bool kDamping, bool kSleep>
 // scalar operations (no fused multiply-add), so the same bits, in fewer instructions (three-
 // operand forms need no register copies). The pair loop is a chain of roots and divisions, and
 // the fewer instructions between them, the further the core looks ahead to the next pair.
-template <bool kRadiusLever, bool kDamping, bool kSleep>
+template <bool kRadiusLever, bool kDamping, bool kSleep, bool kSignBySelect>
 void scatter_pairs_narrow(const ContactLaw& law, Pair* pairs, int k0, int k1, const unsigned char* asleep,
                           const ForceSums& out, double& max_overlap) {
-  scatter_pairs<kRadiusLever, kDamping, kSleep>(law, pairs, k0, k1, asleep, out, max_overlap);
+  scatter_pairs<kRadiusLever, kDamping, kSleep, kSignBySelect>(law, pairs, k0, k1, asleep, out, max_overlap);
 }
 #if defined(__x86_64__)
-template <bool kRadiusLever, bool kDamping, bool kSleep>
+template <bool kRadiusLever, bool kDamping, bool kSleep, bool kSignBySelect>
 __attribute__((target("avx2"))) void scatter_pairs_wide(const ContactLaw& law, Pair* pairs, int k0, int k1,
                                                        const unsigned char* asleep, const ForceSums& out,
                                                        double& max_overlap) {
-  scatter_pairs<kRadiusLever, kDamping, kSleep>(law, pairs, k0, k1, asleep, out, max_overlap);
+  scatter_pairs<kRadiusLever, kDamping, kSleep, kSignBySelect>(law, pairs, k0, k1, asleep, out, max_overlap);
 }
 #endif
 
+// Which compiled pair loop serves this World's step: AVX2 or not, and the shear's sign by a
+// branch or a select. The branch predictor learns the sign of each contact from one step to
+// the next while the list is short (the study's N = 1000), and the branch is then 3-4 % faster
+// there; in longer lists it cannot, and the select is 1.13x faster at N = 16000 and 1.2x at
+// 64000 (session 16, bench_engine). Both give the same bits.
+struct PairLoopCode {
+  bool wide, sign_by_select;
+  explicit PairLoopCode(const World::Impl& w)
+      : wide(w.wide_simd && cpu_has_avx2()),
+        sign_by_select(std::int64_t(w.pairs.pairs().size()) >= w.sign_by_select_min_pairs) {}
+};
+
 template <bool kRadiusLever, bool kDamping, bool kSleep>
-void scatter_pairs_on_cpu(bool wide, const ContactLaw& law, Pair* pairs, int k0, int k1,
+void scatter_pairs_on_cpu(PairLoopCode code, const ContactLaw& law, Pair* pairs, int k0, int k1,
                           const unsigned char* asleep, const ForceSums& out, double& max_overlap) {
+  auto run = [&](auto select) {
 #if defined(__x86_64__)
-  if (wide) {
-    scatter_pairs_wide<kRadiusLever, kDamping, kSleep>(law, pairs, k0, k1, asleep, out, max_overlap);
-    return;
-  }
+    if (code.wide) {
+      scatter_pairs_wide<kRadiusLever, kDamping, kSleep, select()>(law, pairs, k0, k1, asleep, out, max_overlap);
+      return;
+    }
 #endif
-  (void)wide;
-  scatter_pairs_narrow<kRadiusLever, kDamping, kSleep>(law, pairs, k0, k1, asleep, out, max_overlap);
+    scatter_pairs_narrow<kRadiusLever, kDamping, kSleep, select()>(law, pairs, k0, k1, asleep, out, max_overlap);
+  };
+  if (code.sign_by_select) run(std::true_type{});
+  else run(std::false_type{});
 }
 
 // One thread: the whole list in order into the grains' sums.
@@ -192,7 +213,7 @@ void grain_grain(World::Impl& w) {
   const ContactLaw law(w);
   std::vector<Pair>& pairs = w.pairs.pairs();
   const ForceSums sums{g.fx.data(), g.fy.data(), g.torque.data(), g.size(), nullptr};
-  scatter_pairs_on_cpu<kRadiusLever, kDamping, kSleep>(w.wide_simd && cpu_has_avx2(), law, pairs.data(), 0,
+  scatter_pairs_on_cpu<kRadiusLever, kDamping, kSleep>(PairLoopCode(w), law, pairs.data(), 0,
                                                         int(pairs.size()), w.asleep.data(), sums, w.max_overlap);
 }
 
@@ -208,7 +229,7 @@ void scatter_blocks(World::Impl& w, int s, int b0, int b1) {
   double* __restrict fy = g.fy.data();
   double* __restrict tq = g.torque.data();
   const unsigned char* asleep = w.asleep.data();
-  const bool wide = w.wide_simd && cpu_has_avx2();
+  const PairLoopCode code(w);
   double max_overlap = t.slice_overlap[s];
   for (int b = b0; b < b1; ++b) {
     const int own_end = std::min(n, (b + 1) * block);
@@ -218,7 +239,7 @@ void scatter_blocks(World::Impl& w, int s, int b0, int b1) {
     double* spill = t.spill.data() + t.spill_offset[b];  // for grains from own_end on
     std::fill(spill, t.spill.data() + t.spill_offset[b + 1], 0.0);
     const ForceSums sums{fx, fy, tq, own_end, spill};
-    scatter_pairs_on_cpu<kRadiusLever, kDamping, kSleep>(wide, law, pairs, t.pair_start[b], t.pair_start[b + 1],
+    scatter_pairs_on_cpu<kRadiusLever, kDamping, kSleep>(code, law, pairs, t.pair_start[b], t.pair_start[b + 1],
                                                           asleep, sums, max_overlap);
   }
   t.slice_overlap[s] = max_overlap;

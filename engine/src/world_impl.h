@@ -68,6 +68,10 @@ struct World::Impl {
   Params params;
   // Four-lane AVX2 loops where the CPU has them (set_wide_simd); the bits are the same.
   bool wide_simd = true;
+  // From this many listed pairs on, the pair loop takes the shear's sign by a select instead of
+  // a branch (contact_forces.cpp, PairLoopCode; set_sign_by_select_from): the N = 1000 pillar
+  // lists about 2400, N = 4000 about 9700. The bits are the same.
+  std::int64_t sign_by_select_min_pairs = 8192;
   GrainState g;
   PairList pairs;
   // Threads (set_threads). From blocked_min_grains on, the force sum is blocked for every

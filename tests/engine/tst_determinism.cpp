@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "pillar/world.h"
 #include "test_scenes.h"
@@ -207,6 +208,40 @@ class TstDeterminism : public QObject {
       QVERIFY(same(narrow.omega_rad_per_s, wide.omega_rad_per_s));
       QVERIFY(same(narrow.fx_N, wide.fx_N) && same(narrow.fy_N, wide.fy_N) && same(narrow.torque_N_m, wide.torque_N_m));
     }
+  }
+
+  // The shear's sign by a select (the pair loop of long lists) gives the bits of the branch (that
+  // of short lists): every grain array and every contact's history equal under memcmp, in the
+  // SSE2 and the AVX2 code, on one thread and on two (the blocked loop).
+  void shearSignBySelectKeepsTheBits() {
+    const pillar::Params p = scenes::fast_compression(300);
+    auto run = [&](bool select, bool wide, int threads) {
+      pillar::World w(p, scenes::pillar_packing(300, 5));
+      w.set_sleeping(false);
+      w.set_threads(threads, 0, 128, 0);
+      w.set_adaptive_step(false);
+      w.set_wide_simd(wide);
+      w.set_sign_by_select_from(select ? 0 : std::numeric_limits<std::int64_t>::max());
+      w.advance(4000);
+      return w.state();
+    };
+    auto same = [](const auto& a, const auto& b) {
+      return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
+    };
+    for (bool wide : {false, true})
+      for (int threads : {1, 2}) {
+        const pillar::WorldState branch = run(false, wide, threads), select = run(true, wide, threads);
+        QVERIFY(branch.contacts.size() > 100);
+        QVERIFY(same(branch.x_m, select.x_m) && same(branch.y_m, select.y_m));
+        QVERIFY(same(branch.vx_m_per_s, select.vx_m_per_s) && same(branch.omega_rad_per_s, select.omega_rad_per_s));
+        QVERIFY(same(branch.fx_N, select.fx_N) && same(branch.torque_N_m, select.torque_N_m));
+        QCOMPARE(branch.contacts.size(), select.contacts.size());
+        for (size_t k = 0; k < branch.contacts.size(); ++k) {
+          const pillar::ContactRecord &b = branch.contacts[k], &s = select.contacts[k];
+          QVERIFY(b.i == s.i && b.j == s.j);
+          QVERIFY(std::memcmp(&b.ut_x, &s.ut_x, sizeof b.ut_x) == 0 && std::memcmp(&b.ut_signed_m, &s.ut_signed_m, sizeof b.ut_signed_m) == 0);
+        }
+      }
   }
 
   void differentSeedDifferentTrajectory() {

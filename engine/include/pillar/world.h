@@ -119,6 +119,11 @@ class World {
   // and for benchmarks.
   void set_wide_simd(bool on);
   bool wide_simd() const;  // on, and the CPU has AVX2
+  // From this many listed pairs on (8192 by default), the pair loop takes the sign of the
+  // tangential spring by a select rather than a branch: the branch predictor learns the signs of
+  // a short list from step to step, not those of a long one. The same bits either way
+  // (tst_determinism); for that test and for benchmarks.
+  void set_sign_by_select_from(std::int64_t listed_pairs);
 
   // Sleeping grains (model.md §5; on by default): a grain stuck to the substrate and touching
   // only stuck grains is skipped until something it touches moves. The trajectory is the same

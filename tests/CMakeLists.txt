@@ -27,6 +27,8 @@ pillar_add_test(tst_step_choice fast)
 target_include_directories(tst_step_choice PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)  # a private class
 pillar_add_test(tst_thread_split fast)
 target_include_directories(tst_thread_split PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)  # a private class
+pillar_add_test(tst_pair_list fast)
+target_include_directories(tst_pair_list PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)  # a private class
 pillar_add_test(tst_trajectory fast)
 pillar_add_test(tst_protocol_result_file fast)
 target_include_directories(tst_protocol_result_file PRIVATE bench)  # bench_work_precision's cache of runs

@@ -17,24 +17,36 @@ void PairList::rebuild(const std::vector<double>& x, const std::vector<double>& 
 
   std::swap(pairs_, scratch_);  // scratch_ now holds the old list, sorted by (i, j)
   pairs_.clear();
+  // Room for every grain of the 3 x 3 cells around any grain: the candidates are written
+  // unconditionally and kept by advancing the count, with no branch on which are kept (in a
+  // packing about half of the grains nearby are below i or beyond the cutoff, in no order a
+  // predictor can learn).
+  int fullest = 0;
+  for (size_t c = 0; c + 1 < grid_.cell_start.size(); ++c)
+    fullest = std::max(fullest, grid_.cell_start[c + 1] - grid_.cell_start[c]);
+  candidates_.resize(size_t(9) * size_t(fullest));
+  int* const kept = candidates_.data();
   size_t old = 0;
   for (int i = 0; i < n; ++i) {
-    candidates_.clear();
+    int count = 0;
     const int cx = grid_.clamp_x(x[i]), cy = grid_.clamp_y(y[i]);
-    for (int yy = std::max(cy - 1, 0); yy <= std::min(cy + 1, grid_.ny - 1); ++yy)
-      for (int xx = std::max(cx - 1, 0); xx <= std::min(cx + 1, grid_.nx - 1); ++xx) {
-        const int c = yy * grid_.nx + xx;
-        for (int a = grid_.cell_start[c]; a < grid_.cell_start[c + 1]; ++a) {
-          const int j = grid_.order[a];
-          if (j <= i) continue;
-          const double dx = x[i] - x[j], dy = y[i] - y[j], cut = radius[i] + radius[j] + skin_m;
-          if (dx * dx + dy * dy < cut * cut) candidates_.push_back(j);
-        }
+    const int x_lo = std::max(cx - 1, 0), x_hi = std::min(cx + 1, grid_.nx - 1);
+    const double xi = x[i], yi = y[i], ri = radius[i];
+    for (int yy = std::max(cy - 1, 0); yy <= std::min(cy + 1, grid_.ny - 1); ++yy) {
+      // The cells x_lo..x_hi of a row are consecutive in `order`.
+      const int a0 = grid_.cell_start[yy * grid_.nx + x_lo], a1 = grid_.cell_start[yy * grid_.nx + x_hi + 1];
+      for (int a = a0; a < a1; ++a) {
+        const int j = grid_.order[a];
+        const double dx = xi - x[j], dy = yi - y[j], cut = ri + radius[j] + skin_m;
+        kept[count] = j;
+        count += int((j > i) & (dx * dx + dy * dy < cut * cut));
       }
-    std::sort(candidates_.begin(), candidates_.end());
+    }
+    std::sort(kept, kept + count);
     // Merge with the old pairs of grain i (both sorted by j) to carry the history over.
     while (old < scratch_.size() && scratch_[old].i < i) ++old;
-    for (int j : candidates_) {
+    for (int k = 0; k < count; ++k) {
+      const int j = kept[k];
       while (old < scratch_.size() && scratch_[old].i == i && scratch_[old].j < j) ++old;
       Pair p{i, j, 0.0, 0.0, 0.0};
       if (old < scratch_.size() && scratch_[old].i == i && scratch_[old].j == j) p = scratch_[old];

@@ -21,7 +21,7 @@ namespace {
 // Coulomb test (|F_t| = k_t |u|), with no branch on sliding.
 // kSignBySelect: the sign of u taken by copysign (a select, and a branch on a = 0 that is never
 // taken) instead of a branch on the sign of a; the same bits. Which is faster depends on the
-// list's length (kSignBySelectMinPairs, below), not on the physics alone.
+// list's length (PairLoopCode, below), not on the physics alone.
 template <bool kSignBySelect>
 [[gnu::always_inline]] inline double shear_update(double& ux, double& uy, double& us, double v_rel_td, double dx,
                                                 double dy, double nx, double ny, double inv_r, double dt,
@@ -73,18 +73,39 @@ struct ContactLaw {
         vx(w.g.vx.data()), vy(w.g.vy.data()), om(w.g.omega.data()), rad(w.g.radius.data()),
         at_rest(w.g.at_rest.data()) {}
 
+  // A pair's separation d = x_i - x_j and its radii's sum.
+  struct Geometry {
+    double dx, dy, r2, rsum;
+    bool apart() const { return r2 >= rsum * rsum; }  // no contact (a NaN counts as one)
+  };
+  [[gnu::always_inline]] inline Geometry geometry(const Pair& c) const {
+    const double dx = x[c.i] - x[c.j], dy = y[c.i] - y[c.j];
+    return {dx, dy, dx * dx + dy * dy, rad[c.i] + rad[c.j]};
+  }
+  // A pair out of contact: its history dies with the contact.
+  [[gnu::always_inline]] static inline void forget(Pair& c) {
+    c.ut_x = 0.0;
+    c.ut_y = 0.0;
+    c.ut_signed = 0.0;
+  }
+
+  // Returns false (and drops the history) when the pair is not in contact; otherwise its force.
   template <bool kRadiusLever, bool kDamping, bool kSignBySelect>
   [[gnu::always_inline]] inline bool apply(Pair& c, double& max_overlap, PairForce& out) const {
-    const int i = c.i, j = c.j;
-    const double dx = x[i] - x[j], dy = y[i] - y[j];
-    const double rsum = rad[i] + rad[j];
-    const double r2 = dx * dx + dy * dy;
-    if (r2 >= rsum * rsum) {  // no contact: the history dies with it
-      c.ut_x = 0.0;
-      c.ut_y = 0.0;
-      c.ut_signed = 0.0;
+    const Geometry gm = geometry(c);
+    if (gm.apart()) {
+      forget(c);
       return false;
     }
+    out = in_contact<kRadiusLever, kDamping, kSignBySelect>(c, gm, max_overlap);
+    return true;
+  }
+
+  // The force of a pair in contact.
+  template <bool kRadiusLever, bool kDamping, bool kSignBySelect>
+  [[gnu::always_inline]] inline PairForce in_contact(Pair& c, const Geometry& gm, double& max_overlap) const {
+    const int i = c.i, j = c.j;
+    const double dx = gm.dx, dy = gm.dy, r2 = gm.r2, rsum = gm.rsum;
     const double r = std::sqrt(r2), inv_r = 1.0 / r;
     const double nx = dx * inv_r, ny = dy * inv_r;
     const double delta = rsum - r;
@@ -111,8 +132,7 @@ struct ContactLaw {
     }
     // F on i = F_n n + F_t t, with t = (-ny, nx). Torque on i: (-l_i n) x (F_t t) = -l_i F_t;
     // on j: (l_j n) x (-F_t t) = -l_j F_t. Equal for the study's lever arm.
-    out = {fn * nx - ft * ny, fn * ny + ft * nx, li * ft, lj * ft};
-    return true;
+    return {fn * nx - ft * ny, fn * ny + ft * nx, li * ft, lj * ft};
   }
 };
 
@@ -126,23 +146,29 @@ struct ForceSums {
   double* __restrict spill;
 };
 
+// How the pair loop is compiled for a list of its length (PairLoopCode, below). The branch
+// predictor learns a short list's outcomes from one step to the next (the list changes little
+// between steps), not a long one's:
+//   kShortList     branches on the shear's sign and on touching;
+//   kLongList      the sign by a select (shear_update);
+//   kVeryLongList  also, for each run of 256 pairs, the touching ones found first without a
+//                  branch, then the law on them in list order (the sums' order unchanged).
+enum ListForm : int { kShortList, kLongList, kVeryLongList };
+
 // The pairs [k0, k1) in list order, each force scattered to its two grains at once.
 // kSleep: pairs of two sleepers (sleep.cpp) are skipped; the sums of sleepers are then partial,
 // and the substrate stage resets them to the zero force of their sticking. An awake grain's sum
 // is untouched by the skip, so it is the same to the last bit.
-template <bool kRadiusLever, bool kDamping, bool kSleep, bool kSignBySelect>
+template <bool kRadiusLever, bool kDamping, bool kSleep, int kForm>
 [[gnu::always_inline]] inline void scatter_pairs(const ContactLaw& law, Pair* pairs, int k0, int k1,
                                                  const unsigned char* asleep, const ForceSums& out,
                                                  double& max_overlap) {
+  constexpr bool kSignBySelect = kForm != kShortList;
   double* __restrict fx = out.fx;
   double* __restrict fy = out.fy;
   double* __restrict tq = out.tq;
   double largest = max_overlap;  // a local, not a reference the history stores might alias
-  PairForce f;
-  for (int k = k0; k < k1; ++k) {
-    Pair& c = pairs[k];
-    if (kSleep && (asleep[c.i] & asleep[c.j])) continue;
-    if (!law.apply<kRadiusLever, kDamping, kSignBySelect>(c, largest, f)) continue;
+  auto add = [&](const Pair& c, const PairForce& f) {
     fx[c.i] += f.fx;
     fy[c.i] += f.fy;
     tq[c.i] -= f.torque_i;
@@ -156,6 +182,35 @@ template <bool kRadiusLever, bool kDamping, bool kSleep, bool kSignBySelect>
       sj[1] -= f.fy;
       sj[2] -= f.torque_j;
     }
+  };
+  if constexpr (kForm != kVeryLongList) {
+    PairForce f;
+    for (int k = k0; k < k1; ++k) {
+      Pair& c = pairs[k];
+      if (kSleep && (asleep[c.i] & asleep[c.j])) continue;
+      if (law.apply<kRadiusLever, kDamping, kSignBySelect>(c, largest, f)) add(c, f);
+    }
+  } else {
+    constexpr int kRun = 256;
+    int touching[kRun], apart[kRun];
+    for (int r0 = k0; r0 < k1; r0 += kRun) {
+      const int r1 = std::min(k1, r0 + kRun);
+      int touching_n = 0, apart_n = 0;
+      for (int k = r0; k < r1; ++k) {  // every index written, kept by advancing its count
+        const Pair& c = pairs[k];
+        const bool skip = kSleep && (asleep[c.i] & asleep[c.j]);
+        const bool far = law.geometry(c).apart();
+        touching[touching_n] = k;
+        touching_n += int(!skip & !far);
+        apart[apart_n] = k;
+        apart_n += int(!skip & far);
+      }
+      for (int a = 0; a < apart_n; ++a) ContactLaw::forget(pairs[apart[a]]);
+      for (int t = 0; t < touching_n; ++t) {
+        Pair& c = pairs[touching[t]];
+        add(c, law.in_contact<kRadiusLever, kDamping, kSignBySelect>(c, law.geometry(c), largest));
+      }
+    }
   }
   max_overlap = largest;
 }
@@ -164,46 +219,55 @@ template <bool kRadiusLever, bool kDamping, bool kSleep, bool kSignBySelect>
 // scalar operations (no fused multiply-add), so the same bits, in fewer instructions (three-
 // operand forms need no register copies). The pair loop is a chain of roots and divisions, and
 // the fewer instructions between them, the further the core looks ahead to the next pair.
-template <bool kRadiusLever, bool kDamping, bool kSleep, bool kSignBySelect>
+template <bool kRadiusLever, bool kDamping, bool kSleep, int kForm>
 void scatter_pairs_narrow(const ContactLaw& law, Pair* pairs, int k0, int k1, const unsigned char* asleep,
                           const ForceSums& out, double& max_overlap) {
-  scatter_pairs<kRadiusLever, kDamping, kSleep, kSignBySelect>(law, pairs, k0, k1, asleep, out, max_overlap);
+  scatter_pairs<kRadiusLever, kDamping, kSleep, kForm>(law, pairs, k0, k1, asleep, out, max_overlap);
 }
 #if defined(__x86_64__)
-template <bool kRadiusLever, bool kDamping, bool kSleep, bool kSignBySelect>
+template <bool kRadiusLever, bool kDamping, bool kSleep, int kForm>
 __attribute__((target("avx2"))) void scatter_pairs_wide(const ContactLaw& law, Pair* pairs, int k0, int k1,
                                                        const unsigned char* asleep, const ForceSums& out,
                                                        double& max_overlap) {
-  scatter_pairs<kRadiusLever, kDamping, kSleep, kSignBySelect>(law, pairs, k0, k1, asleep, out, max_overlap);
+  scatter_pairs<kRadiusLever, kDamping, kSleep, kForm>(law, pairs, k0, k1, asleep, out, max_overlap);
 }
 #endif
 
-// Which compiled pair loop serves this World's step: AVX2 or not, and the shear's sign by a
-// branch or a select. The branch predictor learns the sign of each contact from one step to
-// the next while the list is short (the study's N = 1000), and the branch is then 3-4 % faster
-// there; in longer lists it cannot, and the select is 1.13x faster at N = 16000 and 1.2x at
-// 64000 (session 16, bench_engine). Both give the same bits.
+// Which compiled pair loop serves this World's step: AVX2 or not, and its ListForm by the
+// list's length. In session 16 (bench_engine and bench_threads, against the branches): the
+// sign by a select 3-4 % slower in the study's N = 1000 creep (2400 pairs), 1.13-1.16x faster at
+// N = 16000 (39000) and 1.2x at 64000 (157000); the touching pairs first 1.25x slower at 16000,
+// and at 64000 1.05-1.1x faster (contact stage) on one thread but 1.03-1.06x slower on two, so
+// that one goes by the pairs each core runs (each core has its own predictor). All forms give
+// the same bits.
 struct PairLoopCode {
-  bool wide, sign_by_select;
-  explicit PairLoopCode(const World::Impl& w)
-      : wide(w.wide_simd && cpu_has_avx2()),
-        sign_by_select(std::int64_t(w.pairs.pairs().size()) >= w.sign_by_select_min_pairs) {}
+  bool wide;
+  ListForm form;
+  explicit PairLoopCode(const World::Impl& w) : wide(w.wide_simd && cpu_has_avx2()), form(kShortList) {
+    const std::int64_t listed = std::int64_t(w.pairs.pairs().size());
+    const int cores = w.threaded_step() ? w.pool->size() : 1;
+    if (listed / cores >= w.touching_first_min_pairs) form = kVeryLongList;
+    else if (listed >= w.sign_by_select_min_pairs) form = kLongList;
+  }
 };
 
 template <bool kRadiusLever, bool kDamping, bool kSleep>
 void scatter_pairs_on_cpu(PairLoopCode code, const ContactLaw& law, Pair* pairs, int k0, int k1,
                           const unsigned char* asleep, const ForceSums& out, double& max_overlap) {
-  auto run = [&](auto select) {
+  auto run = [&](auto form) {
 #if defined(__x86_64__)
     if (code.wide) {
-      scatter_pairs_wide<kRadiusLever, kDamping, kSleep, select()>(law, pairs, k0, k1, asleep, out, max_overlap);
+      scatter_pairs_wide<kRadiusLever, kDamping, kSleep, form()>(law, pairs, k0, k1, asleep, out, max_overlap);
       return;
     }
 #endif
-    scatter_pairs_narrow<kRadiusLever, kDamping, kSleep, select()>(law, pairs, k0, k1, asleep, out, max_overlap);
+    scatter_pairs_narrow<kRadiusLever, kDamping, kSleep, form()>(law, pairs, k0, k1, asleep, out, max_overlap);
   };
-  if (code.sign_by_select) run(std::true_type{});
-  else run(std::false_type{});
+  switch (code.form) {
+    case kShortList: run(std::integral_constant<int, kShortList>{}); break;
+    case kLongList: run(std::integral_constant<int, kLongList>{}); break;
+    case kVeryLongList: run(std::integral_constant<int, kVeryLongList>{}); break;
+  }
 }
 
 // One thread: the whole list in order into the grains' sums.

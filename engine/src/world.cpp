@@ -251,6 +251,7 @@ void World::set_step_runs(bool on) { impl_->pooled_runs = on; }
 std::int64_t World::steps_in_runs() const { return impl_->steps_in_runs; }
 void World::set_wide_simd(bool on) { impl_->wide_simd = on; }
 void World::set_sign_by_select_from(std::int64_t listed_pairs) { impl_->sign_by_select_min_pairs = listed_pairs; }
+void World::set_touching_first_from(std::int64_t listed_pairs) { impl_->touching_first_min_pairs = listed_pairs; }
 bool World::wide_simd() const { return impl_->wide_simd && cpu_has_avx2(); }
 bool World::sleeping() const { return impl_->sleeping; }
 int World::asleep_count() const { return impl_->asleep_count; }

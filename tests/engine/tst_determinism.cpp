@@ -210,18 +210,22 @@ class TstDeterminism : public QObject {
     }
   }
 
-  // The shear's sign by a select (the pair loop of long lists) gives the bits of the branch (that
-  // of short lists): every grain array and every contact's history equal under memcmp, in the
-  // SSE2 and the AVX2 code, on one thread and on two (the blocked loop).
-  void shearSignBySelectKeepsTheBits() {
+  // The pair loop's forms by the list's length (contact_forces.cpp, ListForm) give the same bits:
+  // the shear's sign by a select (long lists), and also the touching pairs found first (very
+  // long lists), against the branches of short lists. Every grain array and every contact's
+  // history equal under memcmp, in the SSE2 and the AVX2 code, on one thread and on two (the
+  // blocked loop), with sleepers too (pairs of two sleepers are skipped in every form).
+  void pairLoopFormsKeepTheBits() {
     const pillar::Params p = scenes::fast_compression(300);
-    auto run = [&](bool select, bool wide, int threads) {
+    constexpr std::int64_t never = std::numeric_limits<std::int64_t>::max();
+    auto run = [&](int form, bool wide, int threads, bool sleeping) {
       pillar::World w(p, scenes::pillar_packing(300, 5));
-      w.set_sleeping(false);
+      w.set_sleeping(sleeping);
       w.set_threads(threads, 0, 128, 0);
       w.set_adaptive_step(false);
       w.set_wide_simd(wide);
-      w.set_sign_by_select_from(select ? 0 : std::numeric_limits<std::int64_t>::max());
+      w.set_sign_by_select_from(form >= 1 ? 0 : never);
+      w.set_touching_first_from(form >= 2 ? 0 : never);
       w.advance(4000);
       return w.state();
     };
@@ -229,19 +233,23 @@ class TstDeterminism : public QObject {
       return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
     };
     for (bool wide : {false, true})
-      for (int threads : {1, 2}) {
-        const pillar::WorldState branch = run(false, wide, threads), select = run(true, wide, threads);
-        QVERIFY(branch.contacts.size() > 100);
-        QVERIFY(same(branch.x_m, select.x_m) && same(branch.y_m, select.y_m));
-        QVERIFY(same(branch.vx_m_per_s, select.vx_m_per_s) && same(branch.omega_rad_per_s, select.omega_rad_per_s));
-        QVERIFY(same(branch.fx_N, select.fx_N) && same(branch.torque_N_m, select.torque_N_m));
-        QCOMPARE(branch.contacts.size(), select.contacts.size());
-        for (size_t k = 0; k < branch.contacts.size(); ++k) {
-          const pillar::ContactRecord &b = branch.contacts[k], &s = select.contacts[k];
-          QVERIFY(b.i == s.i && b.j == s.j);
-          QVERIFY(std::memcmp(&b.ut_x, &s.ut_x, sizeof b.ut_x) == 0 && std::memcmp(&b.ut_signed_m, &s.ut_signed_m, sizeof b.ut_signed_m) == 0);
+      for (int threads : {1, 2})
+        for (int form : {1, 2}) {
+          const bool sleeping = threads == 1 && form == 2;
+          const pillar::WorldState branch = run(0, wide, threads, sleeping);
+          const pillar::WorldState other = run(form, wide, threads, sleeping);
+          QVERIFY(branch.contacts.size() > 100);
+          QVERIFY(same(branch.x_m, other.x_m) && same(branch.y_m, other.y_m));
+          QVERIFY(same(branch.vx_m_per_s, other.vx_m_per_s) && same(branch.omega_rad_per_s, other.omega_rad_per_s));
+          QVERIFY(same(branch.fx_N, other.fx_N) && same(branch.torque_N_m, other.torque_N_m));
+          QCOMPARE(branch.contacts.size(), other.contacts.size());
+          for (size_t k = 0; k < branch.contacts.size(); ++k) {
+            const pillar::ContactRecord &b = branch.contacts[k], &o = other.contacts[k];
+            QVERIFY(b.i == o.i && b.j == o.j);
+            QVERIFY(std::memcmp(&b.ut_x, &o.ut_x, sizeof b.ut_x) == 0 &&
+                    std::memcmp(&b.ut_signed_m, &o.ut_signed_m, sizeof b.ut_signed_m) == 0);
+          }
         }
-      }
   }
 
   void differentSeedDifferentTrajectory() {

@@ -206,7 +206,7 @@ template <bool kRadiusLever, bool kDamping, bool kSleep, int kForm>
         apart_n += int(!skip & far);
       }
       for (int a = 0; a < apart_n; ++a) ContactLaw::forget(pairs[apart[a]]);
-      for (int t = 0; t < touching_n; ++t) {
+      for (int t = 0; t < touching_n; ++t) {  // the geometry again: its loads are in L1 now
         Pair& c = pairs[touching[t]];
         add(c, law.in_contact<kRadiusLever, kDamping, kSignBySelect>(c, law.geometry(c), largest));
       }

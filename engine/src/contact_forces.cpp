@@ -434,8 +434,7 @@ bool World::Impl::blocked_order() {
       const int own_end = std::min(g.size(), (a + 1) * force_block);
       t.spill_offset[a + 1] = t.spill_offset[a] + size_t(t.spill_end[a] - own_end) * 3;
     }
-    reserve_with_tail_room(t.spill, t.spill_offset[blocks]);
-    t.spill.resize(t.spill_offset[blocks]);
+    resize_with_tail_room(t.spill, t.spill_offset[blocks]);
     blocks_valid = true;
   }
   return t.reach_ok;
@@ -475,8 +474,7 @@ void World::Impl::contact_forces() {
                   std::fill(g.torque.begin(), g.torque.end(), 0.0);
                   grain_grain<lever(), damp(), sleep()>(*this);
                 });
-  reserve_with_tail_room(bar_fn_top, near_top.size());
-  bar_fn_top.resize(near_top.size());
+  resize_with_tail_room(bar_fn_top, near_top.size());
   finish_overlap.clear(pool ? pool->size() : 1);
 }
 

@@ -9,16 +9,15 @@
 
 namespace pillar {
 
-// Where the upward half of [i0, i1) ends, on a multiple of 4 grains from i0 (the lanes' width).
-inline int inward_middle(int i0, int i1) { return i0 + (i1 - i0) / 8 * 4; }
-
-// run(a, b, descending) over [i0, i1) (i1 - i0 a multiple of 4) inward: the lower half up, then
-// the upper half down.
+// run(a, b, descending) over the grains of [i0, i1) that four-lane loops take (the first
+// multiple of 4 of them), inward: the lower half up, then the upper half down, each half a
+// multiple of 4. Returns where the lanes stopped; the last few grains are the caller's.
 template <class Run>
-void run_inward(int i0, int i1, Run run) {
-  const int middle = inward_middle(i0, i1);
+int run_inward(int i0, int i1, Run run) {
+  const int lanes_end = i0 + (i1 - i0) / 4 * 4, middle = i0 + (i1 - i0) / 8 * 4;
   run(i0, middle, false);
-  run(middle, i1, true);
+  run(middle, lanes_end, true);
+  return lanes_end;
 }
 
 }  // namespace pillar

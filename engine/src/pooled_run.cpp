@@ -46,10 +46,7 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
   const int slices = s.slices();
   blocked.slice_overlap.clear(slices);
   finish_overlap.clear(slices);
-  for (std::vector<double>* fn : {&bar_fn_top, &bar_fn_top_odd}) {
-    reserve_with_tail_room(*fn, near_top.size());
-    fn->resize(near_top.size());
-  }
+  for (std::vector<double>* fn : {&bar_fn_top, &bar_fn_top_odd}) resize_with_tail_room(*fn, near_top.size());
   spills_pending = true;
   const PairBlocks pairs_of = pair_blocks_awake();
   const std::uint64_t gate_round = pairs_passed.round(), meet_round = steps_met_round;

@@ -64,8 +64,7 @@ void World::Impl::choose_sleepers() {
   }
   sample_sleepers = false;
   if (!moving_valid) {  // after a step on every grain: read its result
-    reserve_with_tail_room(stuck, size_t(n));
-    stuck.resize(size_t(n));
+    resize_with_tail_room(stuck, size_t(n));
     moving.clear();
     for (int i = 0; i < n; ++i) {
       const bool s = stuck_after_step(g, i);
@@ -78,8 +77,7 @@ void World::Impl::choose_sleepers() {
     incidence.build(n, list.size(), [&](size_t k, int& i, int& j) { i = list[k].i; j = list[k].j; });
     incidence_valid = true;
   }
-  reserve_with_tail_room(asleep, size_t(n));
-  asleep.resize(size_t(n));
+  resize_with_tail_room(asleep, size_t(n));
   std::memcpy(asleep.data(), stuck.data(), size_t(n));
   awake.assign(moving.begin(), moving.end());
   // A stuck grain that touches, or touched before this drift, one that moved wakes. Pairs

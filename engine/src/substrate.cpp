@@ -213,8 +213,7 @@ double World::Impl::substrate_slice(int i0, int i1, int slice, bool ahead, const
     const SubstrateLanes lanes{vx, vy, om, fx, fy, tq, f_static_of, t_max_of, xi_w_of, inv_m, inv_i};
 #if defined(__x86_64__)
     if (wide_simd && cpu_has_avx2()) {
-      done = i0 + (i1 - i0) / 4 * 4;
-      run_inward(i0, done, [&](int a, int b, bool descending) { lanes.run_wide(dt, xi_v, a, b, descending); });
+      done = run_inward(i0, i1, [&](int a, int b, bool descending) { lanes.run_wide(dt, xi_v, a, b, descending); });
     }
 #endif
     const int paired_end = done + (i1 - done) / 2 * 2;

@@ -24,4 +24,11 @@ void reserve_with_tail_room(std::vector<T>& v, std::size_t n) {
   if (v.capacity() < wanted) v.reserve(wanted);
 }
 
+// resize(n) with the room after the entries.
+template <class T>
+void resize_with_tail_room(std::vector<T>& v, std::size_t n) {
+  reserve_with_tail_room(v, n);
+  v.resize(n);
+}
+
 }  // namespace pillar

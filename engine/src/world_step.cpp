@@ -120,11 +120,9 @@ double World::Impl::kick_drift_range_max(int i0, int i1) {
   int first_left = i0;  // [first_left, i1) is left to the loop below
 #if defined(__x86_64__)
   if (wide_simd && cpu_has_avx2()) {  // inward (per_grain_order.h), the last few grains below
-    const int lanes_end = i0 + (i1 - i0) / 4 * 4;
-    run_inward(i0, lanes_end, [&](int a, int b, bool descending) {
+    first_left = run_inward(i0, i1, [&](int a, int b, bool descending) {
       max_disp2 = std::max(max_disp2, kick_drift_lanes(dt, x, y, vx, vy, om, fx, fy, inv_m, xr, yr, a, b, descending, at_rest));
     });
-    first_left = lanes_end;
   }
 #endif
   for (int c0 = first_left; c0 < i1; c0 += kChunk) {

@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <string>
 
+#include "pillar/errors.h"
 #include "pillar/world.h"
 #include "test_scenes.h"
 
@@ -215,8 +217,18 @@ class TstDeterminism : public QObject {
   // long lists), against the branches of short lists. Every grain array and every contact's
   // history equal under memcmp, in the SSE2 and the AVX2 code, on one thread and on two (the
   // blocked loop), with sleepers too (pairs of two sleepers are skipped in every form).
+  void pairLoopFormsKeepTheBits_data() {
+    QTest::addColumn<bool>("radius_lever");
+    QTest::addColumn<double>("damping_N_s_per_m");
+    QTest::newRow("study's law") << false << 0.0;
+    QTest::newRow("lever arm R, damped") << true << 1.0;  // each switch of the law, as the AVX2 lanes compile it
+  }
   void pairLoopFormsKeepTheBits() {
-    const pillar::Params p = scenes::fast_compression(300);
+    QFETCH(bool, radius_lever);
+    QFETCH(double, damping_N_s_per_m);
+    pillar::Params p = scenes::fast_compression(300);
+    if (radius_lever) p.lever_arm = pillar::LeverArm::Radius;
+    p.normal_damping_N_s_per_m = damping_N_s_per_m;
     constexpr std::int64_t never = std::numeric_limits<std::int64_t>::max();
     auto run = [&](int form, bool wide, int threads, bool sleeping) {
       pillar::World w(p, scenes::pillar_packing(300, 5));
@@ -250,6 +262,30 @@ class TstDeterminism : public QObject {
                     std::memcmp(&b.ut_signed_m, &o.ut_signed_m, sizeof b.ut_signed_m) == 0);
           }
         }
+    // The largest overlap, which only the watchdog reads: with a low limit every form raises the
+    // same alarm (its overlap in the message) at the same step.
+    auto first_alarm = [&](int form, bool wide, int threads) {
+      pillar::World w(p, scenes::pillar_packing(300, 5));
+      w.set_threads(threads, 0, 128, 0);
+      w.set_adaptive_step(false);
+      w.set_wide_simd(wide);
+      w.set_sign_by_select_from(form >= 1 ? 0 : never);
+      w.set_touching_first_from(form >= 2 ? 0 : never);
+      w.watchdog_interval = 50;
+      w.overlap_limit_over_radius = 1e-3;
+      try {
+        w.advance(4000);
+      } catch (const pillar::BlowUpError& e) {
+        return std::string(e.what());
+      }
+      return std::string();
+    };
+    for (bool wide : {false, true})
+      for (int threads : {1, 2}) {
+        const std::string alarm = first_alarm(0, wide, threads);
+        QVERIFY2(alarm.find("overlap") != std::string::npos, alarm.c_str());
+        for (int form : {1, 2}) QCOMPARE(first_alarm(form, wide, threads), alarm);
+      }
   }
 
   void differentSeedDifferentTrajectory() {

@@ -77,10 +77,15 @@ template <bool kRadiusLever, bool kDamping, bool kSleep, int kForm, bool kLanes 
     }
   } else {
     constexpr int kRun = kLanes ? 128 : 256;  // the lanes' results of a run stay in L1
-    int touching[kRun], apart[kRun];
+    int touching[kRun + 3], apart[kRun + 3];
     for (int r0 = k0; r0 < k1; r0 += kRun) {
       const int r1 = std::min(k1, r0 + kRun);
       int touching_n = 0, apart_n = 0;
+#if defined(__x86_64__)
+      if constexpr (kLanes && !kSleep)
+        contact_law::sort_touching_in_lanes(law, pairs, r0, r1, touching, touching_n, apart, apart_n);
+      else
+#endif
       for (int k = r0; k < r1; ++k) {  // every index written, kept by advancing its count
         const Pair& c = pairs[k];
         const bool skip = kSleep && (asleep[c.i] & asleep[c.j]);

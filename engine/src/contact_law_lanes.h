@@ -26,6 +26,59 @@ __attribute__((target("avx2"))) inline __m256d four_of(const double* a, int i0, 
   return _mm256_set_pd(a[i3], a[i2], a[i1], a[i0]);
 }
 
+// For each mask of four "apart" bits, the lanes whose bit is clear, in order (then any).
+struct LanesOfMask {
+  alignas(16) std::int32_t clear[16][4];
+  constexpr LanesOfMask() : clear{} {
+    for (int m = 0; m < 16; ++m) {
+      int n = 0;
+      for (int l = 0; l < 4; ++l)
+        if (!((m >> l) & 1)) clear[m][n++] = l;
+      while (n < 4) clear[m][n++] = 0;
+    }
+  }
+};
+inline constexpr LanesOfMask kLanesOfMask{};
+
+// The pairs [k0, k1) sorted into touching and apart (ContactLaw::Geometry::apart, the same
+// comparison lane by lane), four at a time: each list gets its four indices in one store and
+// its count advanced by the lanes that belong to it. Both lists need room for 3 entries more
+// than they get.
+__attribute__((target("avx2"))) inline void sort_touching_in_lanes(const ContactLaw& law, const Pair* pairs, int k0, int k1,
+                                                                   int* touching, int& touching_n, int* apart,
+                                                                   int& apart_n) {
+  int near_n = touching_n, far_n = apart_n;  // locals: the stores through the lists might alias the references
+  int k = k0;
+  for (; k + 4 <= k1; k += 4) {
+    const Pair* p = pairs + k;
+    const int i0 = p[0].i, i1 = p[1].i, i2 = p[2].i, i3 = p[3].i;
+    const int j0 = p[0].j, j1 = p[1].j, j2 = p[2].j, j3 = p[3].j;
+    const __m256d dx = _mm256_sub_pd(four_of(law.x, i0, i1, i2, i3), four_of(law.x, j0, j1, j2, j3));
+    const __m256d dy = _mm256_sub_pd(four_of(law.y, i0, i1, i2, i3), four_of(law.y, j0, j1, j2, j3));
+    const __m256d rsum = _mm256_add_pd(four_of(law.rad, i0, i1, i2, i3), four_of(law.rad, j0, j1, j2, j3));
+    const __m256d r2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+    // r2 >= rsum^2, false for a NaN (which counts as touching), as Geometry::apart
+    const int far = _mm256_movemask_pd(_mm256_cmp_pd(r2, _mm256_mul_pd(rsum, rsum), _CMP_GE_OQ));
+    const __m128i base = _mm_set1_epi32(k);
+    const __m128i near_lanes = _mm_load_si128(reinterpret_cast<const __m128i*>(kLanesOfMask.clear[far]));
+    const __m128i far_lanes = _mm_load_si128(reinterpret_cast<const __m128i*>(kLanesOfMask.clear[far ^ 15]));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(touching + near_n), _mm_add_epi32(base, near_lanes));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(apart + far_n), _mm_add_epi32(base, far_lanes));
+    const int lanes_far = _mm_popcnt_u32(unsigned(far));
+    near_n += 4 - lanes_far;
+    far_n += lanes_far;
+  }
+  for (; k < k1; ++k) {
+    const bool far = law.geometry(pairs[k]).apart();
+    touching[near_n] = k;
+    near_n += int(!far);
+    apart[far_n] = k;
+    far_n += int(far);
+  }
+  touching_n = near_n;
+  apart_n = far_n;
+}
+
 template <bool kRadiusLever, bool kDamping>
 __attribute__((target("avx2"))) inline void law_in_lanes(const ContactLaw& law, const Pair* pairs, const int* touching,
                                                          int n, LaneResults& out, double& largest) {

@@ -147,13 +147,16 @@ __attribute__((target("avx2"))) void scatter_pairs_wide(const ContactLaw& law, P
 // that one goes by the pairs each core runs (each core has its own predictor). Session 17, the
 // law in lanes (AVX2): the step at 64000 on one thread 1.05-1.11x faster than the scalar
 // touching-first form; at 16000 on one thread 1.17-1.23x slower than kLongList, and at 64000 on
-// two threads no clear change, so the threshold stayed. All forms give the same bits.
+// two threads no clear change. With the touching pairs found four at a time as well: at 64000
+// one thread 1.04-1.06x, two threads 1.02-1.04x faster than the select form, so with AVX2 the
+// rule goes by the whole list's length; at 16000, and on 32000 grains made of two copies of the
+// 16000 state (78000 pairs), the lanes were 1.22x slower. All forms give the same bits.
 struct PairLoopCode {
   bool wide;
   ListForm form;
   explicit PairLoopCode(const World::Impl& w) : wide(w.wide_simd && cpu_has_avx2()), form(kShortList) {
     const std::int64_t listed = std::int64_t(w.pairs.pairs().size());
-    const int cores = w.threaded_step() ? w.pool->size() : 1;
+    const int cores = wide || !w.threaded_step() ? 1 : w.pool->size();  // scalar: by the pairs per core
     if (listed / cores >= w.touching_first_min_pairs) form = kVeryLongList;
     else if (listed >= w.sign_by_select_min_pairs) form = kLongList;
   }

@@ -72,9 +72,10 @@ struct World::Impl {
   // a branch (contact_forces.cpp, PairLoopCode; set_sign_by_select_from): the N = 1000 pillar
   // lists about 2400, N = 4000 about 9700. The bits are the same.
   std::int64_t sign_by_select_min_pairs = 8192;
-  // From this many per thread of the step on, the pair loop also finds each run's touching pairs
-  // first, without a branch (contact_forces.cpp, ListForm; set_touching_first_from): N = 64000
-  // lists about 157000, N = 32000 about 78000. The bits are the same.
+  // From this many listed pairs on (per thread of the step without AVX2), the pair loop also
+  // finds each run's touching pairs first, without a branch (contact_forces.cpp, ListForm;
+  // set_touching_first_from): N = 64000 lists about 157000, N = 32000 about 78000. The bits
+  // are the same.
   std::int64_t touching_first_min_pairs = 100000;
   GrainState g;
   PairList pairs;

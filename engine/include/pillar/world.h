@@ -124,10 +124,11 @@ class World {
   // a short list from step to step, not those of a long one. The same bits either way
   // (tst_determinism); for that test and for benchmarks.
   void set_sign_by_select_from(std::int64_t listed_pairs);
-  // From this many listed pairs per thread of the step on (100000 by default: N = 64000 on one
-  // thread, about 157000 pairs, but not on two), the pair loop also finds the touching pairs of
-  // each run of 256 without a branch before it applies the law to them. The same bits either way
-  // (tst_determinism); for that test and for benchmarks.
+  // From this many listed pairs on (100000 by default, per thread of the step on CPUs without
+  // AVX2; N = 64000 lists about 157000), the pair
+  // loop also finds the touching pairs of each run without a branch before it applies the law
+  // to them, in AVX2 lanes where the CPU has them. The same bits either way (tst_determinism);
+  // for that test and for benchmarks.
   void set_touching_first_from(std::int64_t listed_pairs);
 
   // Sleeping grains (model.md §5; on by default): a grain stuck to the substrate and touching

@@ -1,5 +1,7 @@
-// The contact law (contact_law.h) of four touching pairs at a time in AVX2 lanes, for the pair
-// loop's very long lists (contact_forces.cpp). Only that file includes it.
+// The pair loop's very long lists in AVX2 lanes (contact_forces.cpp, ListForm kVeryLongList):
+// the touching test and the contact law (contact_law.h) of four pairs at a time, with no branch
+// on any pair's outcome, which the branch predictor cannot hold for a list that long. Only
+// contact_forces.cpp includes it.
 #pragma once
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -14,8 +16,8 @@ namespace pillar::contact_law {
 // The contact law of the touching pairs touching[0, n), four at a time in AVX2 lanes: the same
 // IEEE operations as ContactLaw::in_contact with the sign by a select (no fused multiply-add,
 // std::min and std::max by their operand order, both branches computed and blended), so the
-// same bits, but one divider and one root instruction serve four pairs. Results go to `out`,
-// slot by slot; the caller writes the history and scatters the forces in list order.
+// same bits. Results go to `out` (law_in_lanes, below), slot by slot; the caller writes the
+// history and scatters the forces in list order.
 struct LaneResults {
   static constexpr int kCap = 128;
   alignas(32) double fx[kCap], fy[kCap], torque_i[kCap], torque_j[kCap], ut_x[kCap], ut_y[kCap], ut_signed[kCap];

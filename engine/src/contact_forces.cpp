@@ -140,17 +140,12 @@ __attribute__((target("avx2"))) void scatter_pairs_wide(const ContactLaw& law, P
 #endif
 
 // Which compiled pair loop serves this World's step: AVX2 or not, and its ListForm by the
-// list's length. In session 16 (bench_engine and bench_threads, against the branches): the
-// sign by a select 3-4 % slower in the study's N = 1000 creep (2400 pairs), 1.13-1.16x faster at
-// N = 16000 (39000) and 1.2x at 64000 (157000); the touching pairs first 1.25x slower at 16000,
-// and at 64000 1.05-1.1x faster (contact stage) on one thread but 1.03-1.06x slower on two, so
-// that one goes by the pairs each core runs (each core has its own predictor). Session 17, the
-// law in lanes (AVX2): the step at 64000 on one thread 1.05-1.11x faster than the scalar
-// touching-first form; at 16000 on one thread 1.17-1.23x slower than kLongList, and at 64000 on
-// two threads no clear change. With the touching pairs found four at a time as well: at 64000
-// one thread 1.04-1.06x, two threads 1.02-1.04x faster than the select form, so with AVX2 the
-// rule goes by the whole list's length; at 16000, and on 32000 grains made of two copies of the
-// 16000 state (78000 pairs), the lanes were 1.22x slower. All forms give the same bits.
+// list's length (measured in the README, Benchmarks, sessions 16 and 17). The select of the
+// shear's sign: 3-4 % slower in the study's N = 1000 creep (2400 pairs), 1.13-1.16x faster at
+// N = 16000 (39000 pairs). The touching pairs first: in AVX2 lanes the step at N = 64000 (157000
+// pairs) 1.2x faster on one thread and 1.02-1.04x on two, but 1.2x slower at 16000 and on 78000
+// pairs of a 16000-like flow, so from 100000 pairs on; in scalar code, slower on two threads at
+// 64000 (each core has its own predictor), so by the pairs per core. All forms, the same bits.
 struct PairLoopCode {
   bool wide;
   ListForm form;

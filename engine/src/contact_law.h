@@ -20,7 +20,7 @@ namespace pillar::contact_law {
 // Coulomb test (|F_t| = k_t |u|), with no branch on sliding.
 // kSignBySelect: the sign of u taken by copysign (a select, and a branch on a = 0 that is never
 // taken) instead of a branch on the sign of a; the same bits. Which is faster depends on the
-// list's length (PairLoopCode, below), not on the physics alone.
+// list's length (PairLoopCode in contact_forces.cpp), not on the physics alone.
 template <bool kSignBySelect>
 [[gnu::always_inline]] inline double shear_update(double& ux, double& uy, double& us, double v_rel_td, double dx,
                                                 double dy, double nx, double ny, double inv_r, double dt,
@@ -55,7 +55,6 @@ template <bool kSignBySelect>
 
 // The contact law of one pair (model.md §3), with its shear history in the pair. Returns false
 // (and drops the history) when the pair is not in contact; otherwise its PairForce.
-
 struct ContactLaw {
   double kn, kt, mu_over_kt, dt, gamma;
   const double* __restrict x;

@@ -1,4 +1,5 @@
-# Benchmark programs: built with the project, never run by CTest (they print CSV).
+# Benchmark programs: built with the project; CTest runs them only to check their command line
+# (they print CSV, and take minutes).
 add_executable(bench_engine bench_engine.cpp)
 target_link_libraries(bench_engine PRIVATE pillar_engine)
 target_include_directories(bench_engine PRIVATE ../common)
@@ -16,3 +17,15 @@ add_executable(bench_layout bench_layout.cpp)
 target_link_libraries(bench_layout PRIVATE pillar_engine)
 add_executable(bench_threads bench_threads.cpp)
 target_link_libraries(bench_threads PRIVATE pillar_engine)
+
+# Each program prints its options for --help and refuses one it does not know (before it runs
+# anything: a misspelt option used to start the default benchmark).
+foreach(bench bench_engine bench_analysis bench_render bench_packing bench_sleep bench_work_precision bench_layout
+        bench_threads)
+  add_test(NAME ${bench}_help COMMAND ${bench} --help)
+  add_test(NAME ${bench}_unknown_option COMMAND ${bench} --no-such-option 1)
+  set_tests_properties(${bench}_help PROPERTIES LABELS fast TIMEOUT 60 PASS_REGULAR_EXPRESSION "usage: ${bench}"
+                       ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+  set_tests_properties(${bench}_unknown_option PROPERTIES LABELS fast TIMEOUT 60
+                       PASS_REGULAR_EXPRESSION "${bench}: unknown option --no-such-option" ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+endforeach()

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <functional>
 
+#include "bench_common.h"
 #include "pillar/measure.h"
 #include "pillar/random.h"
 
@@ -54,7 +55,8 @@ double best_ms(const std::function<void()>& f) {
 }
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  bench::check_options(argc, argv, {});
   std::printf("measure,n,ms\n");
   for (int n : {1000, 16000, 64000}) {
     const pillar::WorldState a = synthetic_frame(n, 1, nullptr);

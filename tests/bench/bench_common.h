@@ -1,7 +1,10 @@
 // Helpers shared by the benchmark programs: packings cached on disk, peak memory, timing.
 #pragma once
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <initializer_list>
+#include <string_view>
 #include <filesystem>
 #include <cstdlib>
 #include <fstream>
@@ -16,6 +19,47 @@
 #include "pillar/world.h"
 
 namespace bench {
+
+// The command line of a benchmark program, checked before anything runs: without it a
+// misspelt option, or --help, was ignored and the default benchmark ran for minutes (the
+// study's protocol, in bench_work_precision's case). --help or -h prints the options and exits
+// 0; an option not among them, or one of `with_value` without its value, says what is wrong,
+// prints them, and exits 2. What each option does is told at the top of the program's source.
+inline void check_options(int argc, char** argv, std::initializer_list<std::string_view> with_value,
+                          std::initializer_list<std::string_view> flags = {}) {
+  const std::string name = std::filesystem::path(argv[0]).filename().string();
+  auto usage = [&](std::FILE* to) {
+    if (with_value.size() == 0 && flags.size() == 0) {
+      std::fprintf(to, "usage: %s (no options; what it measures is told at the top of tests/bench/%s.cpp)\n",
+                   name.c_str(), name.c_str());
+      return;
+    }
+    std::fprintf(to, "usage: %s [option value]...", name.c_str());
+    for (std::string_view f : flags) std::fprintf(to, " [%.*s]", int(f.size()), f.data());
+    std::fprintf(to, "\noptions with a value:");
+    for (std::string_view o : with_value) std::fprintf(to, " %.*s", int(o.size()), o.data());
+    std::fprintf(to, "\n(each is described at the top of tests/bench/%s.cpp)\n", name.c_str());
+  };
+  auto listed = [](std::initializer_list<std::string_view> list, std::string_view a) {
+    return std::find(list.begin(), list.end(), a) != list.end();
+  };
+  for (int k = 1; k < argc; ++k) {
+    const std::string_view a = argv[k];
+    if (a == "--help" || a == "-h") {
+      usage(stdout);
+      std::exit(0);
+    }
+    if (listed(flags, a)) continue;
+    if (listed(with_value, a) && k + 1 < argc) {
+      ++k;
+      continue;
+    }
+    std::fprintf(stderr, listed(with_value, a) ? "%s: %s needs a value\n" : "%s: unknown option %s\n",
+                 name.c_str(), argv[k]);
+    usage(stderr);
+    std::exit(2);
+  }
+}
 
 // Generates the pillar of (n, seed) once and keeps it in `dir` for later runs. quick: stop the
 // search at p = 1e-4 eps/D^2 with looser minimisations (resolution 1e-3, tolerance 1e-7): a

@@ -39,6 +39,8 @@
 #include "lammps_data.h"
 
 int main(int argc, char** argv) {
+  bench::check_options(argc, argv, {"--n", "--steps", "--packings", "--threads", "--skin", "--lever", "--quick-packing-from",
+                                    "--repeat", "--simd", "--timed-speedup", "--states", "--clock", "--lammps-data"});
   std::vector<int> sizes{1000, 4000, 16000};
   long timed_steps = 3000;
   std::string dir = "bench-packings";

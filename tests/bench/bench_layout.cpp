@@ -134,6 +134,7 @@ std::vector<int> band_order(const pillar::WorldState& s, int rows) {
 }
 
 int main(int argc, char** argv) {
+  bench::check_options(argc, argv, {"--n", "--steps", "--repeat", "--packings", "--tiles", "--bands", "--timed-speedup"});
   std::vector<int> sizes{1000, 16000};
   long timed_steps = 3000;
   int repeat = 5;

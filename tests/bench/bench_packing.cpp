@@ -15,6 +15,7 @@
 #include "pillar/packing.h"
 
 int main(int argc, char** argv) {
+  bench::check_options(argc, argv, {"--n", "--seed", "--threads", "--save"}, {"--certify"});
   std::vector<int> sizes{1000, 4000, 16000, 64000};
   std::uint64_t seed = 1;
   int threads = 1;  // 0: all cores

@@ -7,12 +7,14 @@
 #include <cmath>
 #include <cstdio>
 
+#include "bench_common.h"
 #include "headless_renderer.h"
 #include "pillar/random.h"
 
 int main(int argc, char** argv) {
   qputenv("QT_QPA_PLATFORM", "offscreen");
   QGuiApplication app(argc, argv);
+  bench::check_options(argc, argv, {});  // after Qt took its own options
   const int w = 1920, h = 1080;
   render::HeadlessRenderer renderer(w, h);
   std::printf("n,width,height,ms_per_frame\n");

@@ -30,6 +30,7 @@ double max_difference(const std::vector<double>& a, const std::vector<double>& b
 }  // namespace
 
 int main(int argc, char** argv) {
+  bench::check_options(argc, argv, {"--n", "--steps", "--speedup", "--pre-strain", "--threads", "--packings", "--state"});
   std::vector<int> sizes{1000, 4000};
   long steps = 100000;
   int threads = 1;

@@ -88,6 +88,7 @@ std::vector<int> allowed_cpus() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  bench::check_options(argc, argv, {"--state", "--n", "--steps", "--rounds", "--packings", "--blocks", "--sleeping"});
   std::string state_file, dir = "bench-packings";
   int n = 1000, rounds = 5;
   std::vector<int> blocks{0, 512};  // 0: by N, the default

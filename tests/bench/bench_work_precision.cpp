@@ -358,6 +358,8 @@ std::vector<Row> read_rows(const std::string& file) {
 int main(int argc, char** argv) {
   qputenv("QT_QPA_PLATFORM", "offscreen");
   QApplication app(argc, argv);  // the plot is drawn with QCustomPlot
+  bench::check_options(argc, argv, {"--strain", "--replicas", "--dt", "--speedup", "--n", "--packings", "--out", "--threads",
+                                    "--jobs", "--replot", "--cache", "--draws", "--draw-rule"});
   int n = 1000, replicas = 3, threads = 0, jobs = 1, draws = 1;
   double strain = 0.2;
   std::string dir = "bench-packings", out = "work_precision", replot, cache;
@@ -390,10 +392,6 @@ int main(int argc, char** argv) {
         std::cerr << "--draw-rule takes mean or worst, not '" << value << "'\n";
         return 2;
       }
-    }
-    else {
-      std::cerr << "unknown option " << key << " (see the comment at the top of bench_work_precision.cpp)\n";
-      return 2;
     }
   }
   if (!replot.empty()) {

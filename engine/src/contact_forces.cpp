@@ -86,15 +86,7 @@ template <bool kRadiusLever, bool kDamping, bool kSleep, int kForm, bool kLanes 
         contact_law::sort_touching_in_lanes(law, pairs, r0, r1, touching, touching_n, apart, apart_n);
       else
 #endif
-      for (int k = r0; k < r1; ++k) {  // every index written, kept by advancing its count
-        const Pair& c = pairs[k];
-        const bool skip = kSleep && (asleep[c.i] & asleep[c.j]);
-        const bool far = law.geometry(c).apart();
-        touching[touching_n] = k;
-        touching_n += int(!skip & !far);
-        apart[apart_n] = k;
-        apart_n += int(!skip & far);
-      }
+        law.sort_touching<kSleep>(pairs, r0, r1, asleep, touching, touching_n, apart, apart_n);
       for (int a = 0; a < apart_n; ++a) ContactLaw::forget(pairs[apart[a]]);
 #if defined(__x86_64__)
       if constexpr (kLanes) {  // instead of the scalar law below

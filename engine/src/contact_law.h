@@ -87,6 +87,26 @@ struct ContactLaw {
     c.ut_signed = 0.0;
   }
 
+  // The pairs [k0, k1) sorted into touching and apart, in order, with no branch: every index is
+  // written and kept by advancing its list's count. kSleep: pairs of two sleepers go to
+  // neither list.
+  template <bool kSleep>
+  [[gnu::always_inline]] inline void sort_touching(const Pair* pairs, int k0, int k1, const unsigned char* asleep,
+                                                   int* touching, int& touching_n, int* apart, int& apart_n) const {
+    int near_n = touching_n, far_n = apart_n;  // locals: the stores through the lists might alias the references
+    for (int k = k0; k < k1; ++k) {
+      const Pair& c = pairs[k];
+      const bool skip = kSleep && (asleep[c.i] & asleep[c.j]);
+      const bool far = geometry(c).apart();
+      touching[near_n] = k;
+      near_n += int(!skip & !far);
+      apart[far_n] = k;
+      far_n += int(!skip & far);
+    }
+    touching_n = near_n;
+    apart_n = far_n;
+  }
+
   // Returns false (and drops the history) when the pair is not in contact; otherwise its force.
   template <bool kRadiusLever, bool kDamping, bool kSignBySelect>
   [[gnu::always_inline]] inline bool apply(Pair& c, double& max_overlap, PairForce& out) const {

@@ -70,15 +70,9 @@ __attribute__((target("avx2"))) inline void sort_touching_in_lanes(const Contact
     near_n += 4 - lanes_far;
     far_n += lanes_far;
   }
-  for (; k < k1; ++k) {
-    const bool far = law.geometry(pairs[k]).apart();
-    touching[near_n] = k;
-    near_n += int(!far);
-    apart[far_n] = k;
-    far_n += int(far);
-  }
   touching_n = near_n;
   apart_n = far_n;
+  law.sort_touching<false>(pairs, k, k1, nullptr, touching, touching_n, apart, apart_n);  // the last few
 }
 
 template <bool kRadiusLever, bool kDamping>

@@ -125,9 +125,8 @@ class World {
   // (tst_determinism); for that test and for benchmarks.
   void set_sign_by_select_from(std::int64_t listed_pairs);
   // From this many listed pairs on (100000 by default, per thread of the step on CPUs without
-  // AVX2; N = 64000 lists about 157000), the pair
-  // loop also finds the touching pairs of each run without a branch before it applies the law
-  // to them, in AVX2 lanes where the CPU has them. The same bits either way (tst_determinism);
+  // AVX2; N = 64000 lists about 157000), the pair loop also finds the touching pairs of each run
+  // without a branch before it applies the law to them, in AVX2 lanes where the CPU has them. The same bits either way (tst_determinism);
   // for that test and for benchmarks.
   void set_touching_first_from(std::int64_t listed_pairs);
 

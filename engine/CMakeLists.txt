@@ -6,6 +6,7 @@ add_library(pillar_engine STATIC
   src/packing_generate.cpp
   src/pair_list.cpp
   src/pooled_run.cpp
+  src/run_gaps.cpp
   src/thread_pool.cpp
   src/thread_split.cpp
   src/contact_forces.cpp

@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "run_gaps.h"
 #include "world_impl.h"
 
 namespace pillar {
@@ -48,6 +49,16 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
   finish_overlap.clear(slices);
   for (std::vector<double>* fn : {&bar_fn_top, &bar_fn_top_odd}) resize_with_tail_room(*fn, near_top.size());
   spills_pending = true;
+  // The free blocks between the threads' grains (run_gaps.h): from here to the run's end every
+  // grain index is a slot, and slice t's blocks start blocks_before(t) later.
+  if (!run_gaps) run_gaps = std::make_unique<RunGaps>();
+  RunGaps& gaps = *run_gaps;
+  struct LeaveGaps {
+    World::Impl& w;
+    RunGaps& gaps;
+    ~LeaveGaps() { gaps.leave(w); }
+  } leave_gaps{*this, gaps};
+  if (run_gaps_on && g.size() <= run_gaps_max_grains) gaps.enter(*this, s);
   const PairBlocks pairs_of = pair_blocks_awake();
   const std::uint64_t gate_round = pairs_passed.round(), meet_round = steps_met_round;
   const int n = g.size();
@@ -66,7 +77,7 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
 
   pool->run([&](int t) {
     if (t >= slices) return;
-    const int b0 = s.first_block(t), b1 = s.end_block(t);
+    const int b0 = s.first_block(t) + gaps.blocks_before(t), b1 = s.end_block(t) + gaps.blocks_before(t);
     const int i0 = b0 * force_block, i1 = std::min(n, b1 * force_block);
     // The slice's grains that the pairs of earlier slices reach ([i0, reached)) need their
     // spills and must keep x and v until those pairs are done; the others do not wait.
@@ -113,6 +124,9 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
       }
     }
   });
+
+  if (gaps.active()) steps_in_gapped_runs += steps_done;
+  gaps.leave(*this);
 
   // The end of the run's last step, as World::step leaves it.
   step += steps_done;

@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "pillar/errors.h"
+#include "run_gaps.h"
 #include "world_impl.h"
 
 namespace pillar {
@@ -249,6 +250,11 @@ std::int64_t World::pooled_step_count() const { return impl_->pooled_steps; }
 void World::set_sleeping(bool on) { impl_->sleeping = on; }
 void World::set_step_runs(bool on) { impl_->pooled_runs = on; }
 std::int64_t World::steps_in_runs() const { return impl_->steps_in_runs; }
+void World::set_run_gaps(bool on, int max_grains) {
+  impl_->run_gaps_on = on;
+  impl_->run_gaps_max_grains = max_grains;
+}
+std::int64_t World::steps_in_gapped_runs() const { return impl_->steps_in_gapped_runs; }
 void World::set_wide_simd(bool on) { impl_->wide_simd = on; }
 void World::set_sign_by_select_from(std::int64_t listed_pairs) { impl_->sign_by_select_min_pairs = listed_pairs; }
 void World::set_touching_first_from(std::int64_t listed_pairs) { impl_->touching_first_min_pairs = listed_pairs; }

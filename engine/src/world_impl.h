@@ -4,6 +4,7 @@
 #include <array>
 #include <bit>
 #include <cstdint>
+#include <memory>
 
 #include "grain_state.h"
 #include "incidence.h"
@@ -63,6 +64,8 @@ struct BlockedScratch {
 
 // Whether this CPU has AVX2 (substrate.cpp); the build itself assumes SSE2 only.
 bool cpu_has_avx2();
+
+class RunGaps;  // run_gaps.h
 
 struct World::Impl {
   Params params;
@@ -233,6 +236,13 @@ struct World::Impl {
   std::int64_t pooled_run(std::int64_t max_steps);
   bool pooled_runs = true;  // set_step_runs
   std::int64_t steps_in_runs = 0;
+  // A free block of slots between the threads' grains during a run (run_gaps.h; set_run_gaps),
+  // up to this many grains: at N = 2000 and 4000 (flows at S = 1000, whose rebuilds end the runs
+  // early) the copies in and out cost as much as they saved or more (README, session 18).
+  bool run_gaps_on = true;
+  int run_gaps_max_grains = 1500;
+  std::unique_ptr<RunGaps> run_gaps;  // its spare arrays, kept from run to run
+  std::int64_t steps_in_gapped_runs = 0;
   bool pooled_run_possible() const;
   StepBarrier steps_met;          // the threads' meeting at the end of each step of a run
   std::uint64_t steps_met_round = 0;

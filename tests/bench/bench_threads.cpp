@@ -1,7 +1,9 @@
 // bench_threads: for each block size of the force sum, one thread, two threads on every step
 // with the even split of blocks, two threads with the split moved by the clock (thread_split.h,
 // the default), the same without runs of steps in one pool job (World::set_step_runs: each
-// step its own job, as before session 14), and two threads chosen chunk by chunk by the clock
+// step its own job, as before session 14), the same without the free block between the
+// threads' grains in a run (World::set_run_gaps, session 18; the engine uses it up to 1500
+// grains), and two threads chosen chunk by chunk by the clock
 // (World::set_adaptive_step, the default), and one thread pinned to each CPU of the process
 // (one_thread_on_cpu<c>), from the same state in interleaved rounds, so that all see the same
 // load on this shared machine. The pinned rows matter on a VM: its vCPUs need not be equally
@@ -45,6 +47,7 @@ struct Variant {
   bool adaptive = false;
   bool balancing = true;  // the runs of blocks moved by the clock (World::set_thread_balancing)
   bool step_runs = true;  // World::set_step_runs
+  bool run_gaps = true;   // World::set_run_gaps (as the engine chooses by N)
   int cpu = -1;           // pinned to this CPU (one thread), -1: where the scheduler puts it
   size_t one = 0;         // index of this block size's one_thread, the reference of its bits
   std::vector<double> ns;
@@ -122,9 +125,10 @@ int main(int argc, char** argv) {
   for (int block : blocks) {
     const size_t one = variants.size();
     auto variant = [&](const char* name, int threads, bool adaptive, bool balancing, bool step_runs = true,
-                       int cpu = -1) {
+                       int cpu = -1, bool run_gaps = true) {
       Variant v;
       v.step_runs = step_runs;
+      v.run_gaps = run_gaps;
       v.cpu = cpu;
       v.one = one;
       v.name = name;
@@ -138,6 +142,7 @@ int main(int argc, char** argv) {
     variant("two_threads_even_split", 2, false, false);
     variant("two_threads", 2, false, true);
     variant("two_threads_no_runs", 2, false, true, false);
+    variant("two_threads_no_gaps", 2, false, true, true, -1, false);
     variant("two_threads_by_clock", 2, true, true);
     for (size_t c = 0; c < cpus.size() && cpus.size() > 1; ++c)
       variant(pinned_names[c].c_str(), 1, false, true, true, cpus[c]);
@@ -149,6 +154,7 @@ int main(int argc, char** argv) {
       w.set_adaptive_step(v.adaptive);
       w.set_thread_balancing(v.balancing);
       w.set_step_runs(v.step_runs);
+      if (!v.run_gaps) w.set_run_gaps(false);
       w.set_sleeping(sleeping);
       double ns = 0;
       on_cpu(v.cpu, [&] {

@@ -156,6 +156,44 @@ class TstDeterminism : public QObject {
     }
   }
 
+  // In a run of steps the threads' grains lie with a free block of slots between them
+  // (run_gaps.h): every index of the run moves, and is moved back after it. With the gaps and
+  // without, on two and three threads (one and two boundaries), with the split moved by the
+  // clock and across rebuilds, the trajectory is the same bit for bit, the shear histories and
+  // the bars' too; and most steps did run with the gaps.
+  void runGapsChangeNothing() {
+    const pillar::Params p = scenes::fast_compression(300);
+    for (int threads : {2, 3}) {
+      std::vector<pillar::WorldState> ends;
+      std::vector<std::int64_t> gapped;
+      for (bool gaps : {false, true}) {
+        pillar::World w(p, scenes::pillar_packing(300, 5));
+        w.set_threads(threads, 0, 32, 0);
+        w.set_adaptive_step(false);
+        w.set_sleeping(false);
+        w.set_run_gaps(gaps, 1000000);
+        for (int k = 0; k < 6000; k += 1300) w.advance(std::min(1300, 6000 - k));
+        QVERIFY(w.profile().rebuilds >= 5);
+        gapped.push_back(w.steps_in_gapped_runs());
+        ends.push_back(w.state());
+      }
+      QCOMPARE(gapped[0], std::int64_t(0));
+      QVERIFY2(gapped[1] > 4000, qPrintable(QString::number(gapped[1])));
+      QVERIFY(same_state(ends[0], ends[1]));
+      QCOMPARE(ends[0].bar_force_N, ends[1].bar_force_N);
+      QVERIFY(std::memcmp(&ends[0].bar_work_J, &ends[1].bar_work_J, sizeof(double)) == 0);
+      for (auto member : {&pillar::WorldState::x_m, &pillar::WorldState::vy_m_per_s, &pillar::WorldState::omega_rad_per_s,
+                          &pillar::WorldState::torque_N_m, &pillar::WorldState::ut_top_m, &pillar::WorldState::ut_bottom_m})
+        QVERIFY(std::memcmp((ends[0].*member).data(), (ends[1].*member).data(), 300 * sizeof(double)) == 0);
+      QCOMPARE(ends[0].contacts.size(), ends[1].contacts.size());
+      for (size_t c = 0; c < ends[0].contacts.size(); ++c) {
+        const pillar::ContactRecord &a = ends[0].contacts[c], &b = ends[1].contacts[c];
+        QVERIFY(a.i == b.i && a.j == b.j);
+        QVERIFY(std::memcmp(&a.ut_x, &b.ut_x, sizeof(double)) == 0 && std::memcmp(&a.ut_signed_m, &b.ut_signed_m, sizeof(double)) == 0);
+      }
+    }
+  }
+
   // The default thread choice (World::set_adaptive_step): advance() gives chunks of 1000
   // steps to the pool or to one thread by the clock. The first chunk always runs on the pool and
   // the second on one thread (each option is measured before any choice), so a run of 5000

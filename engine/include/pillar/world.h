@@ -106,6 +106,12 @@ class World {
   // tst_determinism). Same bits.
   void set_step_runs(bool on);
   std::int64_t steps_in_runs() const;  // steps of this World that ran in such runs
+  // In such a run, up to max_grains grains (1500 by default: the study's N = 1000, where it made
+  // two threads up to 1.15x faster), the threads' grains with a free block of slots between
+  // them, so that the prefetchers running past one thread's streams read nothing the next
+  // thread writes (on by default; off for benchmarks and tst_determinism). Same bits.
+  void set_run_gaps(bool on, int max_grains = 1500);
+  std::int64_t steps_in_gapped_runs() const;  // steps of this World that ran so
   // Blocks of the force sum each thread takes now, in order (empty before a threaded step).
   std::vector<int> blocks_per_thread() const;
   std::int64_t pooled_step_count() const;  // steps whose force sum ran on more than one thread

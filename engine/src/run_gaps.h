@@ -1,0 +1,60 @@
+// The grains of a run of threaded steps (pooled_run.cpp) laid out with one free block of slots
+// between each thread's grains and the next one's, and put back after the run.
+//
+// Why: the streams of a thread that cannot be turned inward (per_grain_order.h), such as the pair
+// loop over i and the zeroing of each block's sums, end at the next thread's first grains, and
+// the CPU's prefetchers read on into them. Those lines then move between the cores every step.
+// At N = 1000 the later thread's grains just above the boundary cost about ten times what the
+// others cost in the substrate lanes (session 18, README Benchmarks), and one free block of 128
+// slots there made two threads 1.11-1.14x faster. No thread owns a free block, no pair refers to
+// it, and nothing reads or writes it during the run.
+//
+// Only the indices move: every grain keeps its values, every pair its history and its place in
+// the list, every block its pairs in the same order, so the sums and the trajectory are the same
+// bits (tst_determinism::runGapsChangeNothing).
+#pragma once
+#include <array>
+#include <vector>
+
+#include "world_impl.h"
+
+namespace pillar {
+
+class RunGaps {
+ public:
+  // Lays out w's grains with a free block before each slice of `split` but the first. Returns
+  // false, with nothing changed, if a pair would then reach beyond its block's spill.
+  bool enter(World::Impl& w, const ThreadSplit& split);
+  // Back to one grain per index; the blocked sum's ranges as they were before the run. The run's
+  // largest overlaps (BlockedScratch::slice_overlap) are kept.
+  void leave(World::Impl& w);
+  bool active() const { return active_; }
+  // Blocks inserted before the blocks of this slice: a slice's blocks start at first_block +
+  // blocks_before(slice) in the gapped layout.
+  int blocks_before(int slice) const { return active_ ? slice : 0; }
+
+ private:
+  // The slot of grain i (enter) and the grain of slot s (leave): each boundary passed adds one
+  // block. There are at most a few threads, so a few compares beat a table lookup per index.
+  int slot_of(int i) const;
+  int grain_of(int s) const;
+  template <class T>
+  void spread(std::vector<T>& v, std::vector<T>& spare) const;
+  template <class T>
+  void gather(std::vector<T>& v, std::vector<T>& spare) const;
+  void remap_indices(World::Impl& w, bool to_slots) const;
+  std::vector<std::vector<double>*> double_arrays(World::Impl& w) const;
+  static constexpr size_t kWritten = 10;  // the first arrays of double_arrays, which a run writes
+
+  bool active_ = false;
+  int grains_ = 0, slots_ = 0, block_ = 0;
+  std::vector<int> first_grain_;  // each slice's first grain, from slice 1 on
+  std::vector<int> first_slot_;   // the same in slots
+  // The arrays' other storage: the gapped arrays during the run, the one-per-grain ones before
+  // and after (swapped, so that no run allocates once the sizes settle).
+  std::array<std::vector<double>, 22> spare_doubles_;
+  std::vector<unsigned char> spare_at_rest_;
+  BlockedScratch saved_blocks_;  // the blocked sum's ranges in grain indices
+};
+
+}  // namespace pillar

@@ -69,6 +69,36 @@ void RunGaps::remap_indices(World::Impl& w, bool to_slots) const {
   for (int& k : w.near_bottom) map(k);
 }
 
+// The pairs into spare_pairs_ with the gaps (after remap_indices: slots), then swapped in.
+void RunGaps::spread_pairs(World::Impl& w) {
+  std::vector<Pair>& list = w.pairs.pairs();
+  first_pair_.clear();
+  size_t k = 0;
+  spare_pairs_.clear();
+  for (size_t t = 0; t < first_slot_.size(); ++t) {
+    while (k < list.size() && list[k].i < first_slot_[t]) spare_pairs_.push_back(list[k++]);
+    first_pair_.push_back(int(k));
+    const int free_slot = first_slot_[t] - block_;  // the free block before slice t + 1
+    spare_pairs_.insert(spare_pairs_.end(), kGapPairs, Pair{free_slot, free_slot, 0.0, 0.0, 0.0});
+  }
+  spare_pairs_.insert(spare_pairs_.end(), list.begin() + std::ptrdiff_t(k), list.end());
+  list.swap(spare_pairs_);
+}
+
+// The inverse: the run's pairs without the gaps back into the list's own storage.
+void RunGaps::gather_pairs(World::Impl& w) {
+  std::vector<Pair>& gapped = w.pairs.pairs();
+  size_t from = 0, to = 0;
+  for (size_t t = 0; t <= first_pair_.size(); ++t) {
+    const size_t end = t < first_pair_.size() ? size_t(first_pair_[t]) : spare_pairs_.size();
+    std::copy(gapped.begin() + std::ptrdiff_t(from), gapped.begin() + std::ptrdiff_t(from + end - to),
+              spare_pairs_.begin() + std::ptrdiff_t(to));
+    from += end - to + kGapPairs;
+    to = end;
+  }
+  gapped.swap(spare_pairs_);
+}
+
 bool RunGaps::enter(World::Impl& w, const ThreadSplit& split) {
   if (active_ || split.slices() < 2) return false;
   grains_ = w.g.size();
@@ -89,10 +119,12 @@ bool RunGaps::enter(World::Impl& w, const ThreadSplit& split) {
   saved_blocks_ = w.blocked;
   for (size_t k = 0; k < arrays.size(); ++k) resize_with_tail_room(spare_doubles_[k], size_t(slots_));
   resize_with_tail_room(spare_at_rest_, size_t(slots_));
+  reserve_with_tail_room(spare_pairs_, w.pairs.pairs().size() + first_slot_.size() * kGapPairs);
 
   for (size_t k = 0; k < arrays.size(); ++k) spread(*arrays[k], spare_doubles_[k]);
   spread(w.g.at_rest, spare_at_rest_);
   remap_indices(w, true);
+  spread_pairs(w);
   active_ = true;
   // The blocks' pair ranges and spills in slots: a free block has no pairs and no spill, and a
   // pair across a boundary reaches one block further.
@@ -113,6 +145,7 @@ void RunGaps::leave(World::Impl& w) {
     else arrays[k]->swap(spare_doubles_[k]);
   }
   gather(w.g.at_rest, spare_at_rest_);
+  gather_pairs(w);
   remap_indices(w, false);
   const SliceOverlaps run_overlaps = w.blocked.slice_overlap;
   w.blocked = saved_blocks_;

@@ -6,10 +6,11 @@
 // the CPU's prefetchers read on into them. Those lines then move between the cores every step.
 // At N = 1000 the later thread's grains just above the boundary cost about ten times what the
 // others cost in the substrate lanes (session 18, README Benchmarks), and one free block of 128
-// slots there made two threads 1.11-1.14x faster. No thread owns a free block, no pair refers to
-// it, and nothing reads or writes it during the run.
+// slots there made two threads 1.11-1.14x faster. No thread owns a free block, and nothing
+// reads or writes it during the run. The pair list gets a gap of its own before each thread's
+// pairs (pairs of the free block, never computed): another 1.01-1.05x.
 //
-// Only the indices move: every grain keeps its values, every pair its history and its place in
+// Only the indices move: every grain keeps its values, every pair its history and its order in
 // the list, every block its pairs in the same order, so the sums and the trajectory are the same
 // bits (tst_determinism::runGapsChangeNothing).
 #pragma once
@@ -43,6 +44,8 @@ class RunGaps {
   template <class T>
   void gather(std::vector<T>& v, std::vector<T>& spare) const;
   void remap_indices(World::Impl& w, bool to_slots) const;
+  void spread_pairs(World::Impl& w);
+  void gather_pairs(World::Impl& w);
   std::vector<std::vector<double>*> double_arrays(World::Impl& w) const;
   static constexpr size_t kWritten = 10;  // the first arrays of double_arrays, which a run writes
 
@@ -54,6 +57,12 @@ class RunGaps {
   // and after (swapped, so that no run allocates once the sizes settle).
   std::array<std::vector<double>, 22> spare_doubles_;
   std::vector<unsigned char> spare_at_rest_;
+  // The pair list with kGapPairs pairs of the free block before each slice's pairs but the
+  // first's (never computed: no thread owns the free block), so that one thread's stream over
+  // its pairs does not run on into the next thread's; and where each slice's pairs start.
+  static constexpr int kGapPairs = 64;  // 2 KB
+  std::vector<Pair> spare_pairs_;
+  std::vector<int> first_pair_;
   BlockedScratch saved_blocks_;  // the blocked sum's ranges in grain indices
 };
 

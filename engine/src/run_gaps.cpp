@@ -18,7 +18,7 @@ int RunGaps::grain_of(int s) const {
 
 // The arrays a run writes first, then those it only reads (the grains' constants, the external
 // loads, the positions at the last rebuild: a run ends before any edit or rebuild).
-std::vector<std::vector<double>*> RunGaps::double_arrays(World::Impl& w) const {
+std::array<std::vector<double>*, RunGaps::kDoubleArrays> RunGaps::double_arrays(World::Impl& w) const {
   GrainState& g = w.g;
   return {&g.x,          &g.y,           &g.vx,       &g.vy,       &g.omega,          &g.fx,
           &g.fy,         &g.torque,      &g.ut_top,   &g.ut_bottom, &g.ext_fx,        &g.ext_fy,
@@ -112,7 +112,7 @@ bool RunGaps::enter(World::Impl& w, const ThreadSplit& split) {
   slots_ = grains_ + int(first_grain_.size()) * block_;
 
   // Everything that can fail first, before anything changes.
-  std::vector<std::vector<double>*> arrays = double_arrays(w);
+  const auto arrays = double_arrays(w);
   for (const std::vector<double>* a : arrays)
     if (int(a->size()) != grains_) return false;  // not one entry per grain (no rebuild yet)
   if (int(w.g.at_rest.size()) != grains_) return false;
@@ -139,7 +139,7 @@ bool RunGaps::enter(World::Impl& w, const ThreadSplit& split) {
 void RunGaps::leave(World::Impl& w) {
   if (!active_) return;
   // The arrays the run only read are as they were in their spares: swapped back, not copied.
-  std::vector<std::vector<double>*> arrays = double_arrays(w);
+  const auto arrays = double_arrays(w);
   for (size_t k = 0; k < arrays.size(); ++k) {
     if (k < kWritten) gather(*arrays[k], spare_doubles_[k]);
     else arrays[k]->swap(spare_doubles_[k]);

@@ -46,8 +46,9 @@ class RunGaps {
   void remap_indices(World::Impl& w, bool to_slots) const;
   void spread_pairs(World::Impl& w);
   void gather_pairs(World::Impl& w);
-  std::vector<std::vector<double>*> double_arrays(World::Impl& w) const;
+  static constexpr size_t kDoubleArrays = 22;
   static constexpr size_t kWritten = 10;  // the first arrays of double_arrays, which a run writes
+  std::array<std::vector<double>*, kDoubleArrays> double_arrays(World::Impl& w) const;
 
   bool active_ = false;
   int grains_ = 0, slots_ = 0, block_ = 0;
@@ -55,7 +56,7 @@ class RunGaps {
   std::vector<int> first_slot_;   // the same in slots
   // The arrays' other storage: the gapped arrays during the run, the one-per-grain ones before
   // and after (swapped, so that no run allocates once the sizes settle).
-  std::array<std::vector<double>, 22> spare_doubles_;
+  std::array<std::vector<double>, kDoubleArrays> spare_doubles_;
   std::vector<unsigned char> spare_at_rest_;
   // The pair list with kGapPairs pairs of the free block before each slice's pairs but the
   // first's (never computed: no thread owns the free block), so that one thread's stream over

@@ -109,7 +109,7 @@ bool RunGaps::enter(World::Impl& w, const ThreadSplit& split) {
     first_grain_.push_back(std::min(grains_, split.first_block(t) * block_));
     first_slot_.push_back(first_grain_.back() + t * block_);
   }
-  slots_ = grains_ + int(first_grain_.size()) * block_;
+  const size_t slots = size_t(grains_) + first_grain_.size() * size_t(block_);
 
   // Everything that can fail first, before anything changes.
   const auto arrays = double_arrays(w);
@@ -117,8 +117,8 @@ bool RunGaps::enter(World::Impl& w, const ThreadSplit& split) {
     if (int(a->size()) != grains_) return false;  // not one entry per grain (no rebuild yet)
   if (int(w.g.at_rest.size()) != grains_) return false;
   saved_blocks_ = w.blocked;
-  for (size_t k = 0; k < arrays.size(); ++k) resize_with_tail_room(spare_doubles_[k], size_t(slots_));
-  resize_with_tail_room(spare_at_rest_, size_t(slots_));
+  for (size_t k = 0; k < arrays.size(); ++k) resize_with_tail_room(spare_doubles_[k], slots);
+  resize_with_tail_room(spare_at_rest_, slots);
   reserve_with_tail_room(spare_pairs_, w.pairs.pairs().size() + first_slot_.size() * kGapPairs);
 
   for (size_t k = 0; k < arrays.size(); ++k) spread(*arrays[k], spare_doubles_[k]);

@@ -51,7 +51,7 @@ class RunGaps {
   std::array<std::vector<double>*, kDoubleArrays> double_arrays(World::Impl& w) const;
 
   bool active_ = false;
-  int grains_ = 0, slots_ = 0, block_ = 0;
+  int grains_ = 0, block_ = 0;
   std::vector<int> first_grain_;  // each slice's first grain, from slice 1 on
   std::vector<int> first_slot_;   // the same in slots
   // The arrays' other storage: the gapped arrays during the run, the one-per-grain ones before

@@ -318,12 +318,21 @@ bool World::Impl::blocked_order() {
     t.spill_end.resize(size_t(blocks));
     for (int b = 0; b < blocks; ++b) t.spill_end[b] = std::min(g.size(), (b + 1) * force_block);
     t.reach_ok = true;
-    int b = 0;
+    // The list is sorted by i, so i's block only moves forward: no division per pair (force_block
+    // is not a constant, and three integer divisions per pair were most of a run's set-up cost).
+    int b = 0;           // blocks whose pairs have started
+    int block_of_i = -1;  // the block of the current i, [block_end - force_block, block_end)
+    int block_end = 0;
     for (size_t k = 0; k < list.size(); ++k) {
-      while (b <= list[k].i / force_block) t.pair_start[b++] = int(k);
-      const int block_of_i = list[k].i / force_block;
-      if (list[k].j / force_block > block_of_i + BlockedScratch::kMaxReachBlocks) t.reach_ok = false;
-      t.spill_end[block_of_i] = std::max(t.spill_end[block_of_i], list[k].j + 1);
+      const int i = list[k].i, j = list[k].j;
+      while (i >= block_end) {
+        ++block_of_i;
+        block_end += force_block;
+      }
+      while (b <= block_of_i) t.pair_start[b++] = int(k);
+      // j's block beyond block_of_i + kMaxReachBlocks: j at or past the end of that block.
+      if (j >= block_end + BlockedScratch::kMaxReachBlocks * force_block) t.reach_ok = false;
+      t.spill_end[block_of_i] = std::max(t.spill_end[block_of_i], j + 1);
     }
     while (b < blocks) t.pair_start[b++] = int(list.size());
     t.pair_start[blocks] = int(list.size());

@@ -68,8 +68,12 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
   Reach reach[OrderedGate::kMaxThreads];
   std::int64_t steps_done = 0;
   double last_disp2 = 0;
+  // The profile's split of the run's time between the pairs and the rest, timed by thread 0 in
+  // every kProfileEvery-th step only: a clock read costs about 30 ns here, and three per step were
+  // 0.5-1 % of a step at N = 1000. The run's whole time is read once and split in that ratio.
   using Clock = std::chrono::steady_clock;
-  double pairs_s = 0, rest_s = 0;
+  constexpr std::int64_t kProfileEvery = 8;
+  double pairs_s = 0, rest_s = 0, run_s = 0;
   // Thread 0's running sums, written back after the run: members next to ones the other threads
   // read in every step (near_top, x_ref, the bars) would move their cache line between the
   // cores each time.
@@ -84,13 +88,14 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
     int reached = i0;
     for (int b = 0; b < b0; ++b) reached = std::max(reached, blocked.spill_end[size_t(b)]);
     reached = std::min(reached, i1);
+    const Clock::time_point run_start = t == 0 ? Clock::now() : Clock::time_point{};
     for (std::int64_t k = 1; k <= max_steps; ++k) {
       const bool sample = s.samples_step(k);
-      Clock::time_point t0;
-      if (t == 0) t0 = Clock::now();
+      const bool profiled = t == 0 && (k % kProfileEvery) == 1;
+      Clock::time_point t0, t1;
+      if (profiled) t0 = Clock::now();
       s.timed_if(sample, t, [&] { pairs_of(*this, t, b0, b1); });
-      Clock::time_point t1;
-      if (t == 0) t1 = Clock::now();
+      if (profiled) t1 = Clock::now();
       // The bar's place in this step (bar_top_y is set after the run), and its grains' forces
       // into this step's array of the two.
       std::vector<double>& fn_top = (k & 1) ? bar_fn_top_odd : bar_fn_top;
@@ -110,15 +115,18 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
         if (bars_active)
           for (double fn : fn_top) total += fn;
         work_J += total * params.bar_velocity_m_per_s() * params.dt_s;  // as World::step
-        const Clock::time_point t2 = Clock::now();
-        pairs_s += std::chrono::duration<double>(t1 - t0).count();
-        rest_s += std::chrono::duration<double>(t2 - t1).count();
+        if (profiled) {
+          const Clock::time_point t2 = Clock::now();
+          pairs_s += std::chrono::duration<double>(t1 - t0).count();
+          rest_s += std::chrono::duration<double>(t2 - t1).count();
+        }
       }
       // The next step would rebuild first: the run ends, the same way on every thread.
       if (k == max_steps || needs_rebuild_at(largest, bar_top_y_at(first_step + k))) {
         if (t == 0) {
           steps_done = k;
           last_disp2 = largest;
+          run_s = std::chrono::duration<double>(Clock::now() - run_start).count();
         }
         return;
       }
@@ -145,8 +153,9 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
   steps_met_round = meet_round + std::uint64_t(steps_done);
   s.finish_steps(steps_done);
   steps_in_runs += steps_done;
-  profile.contacts_s += pairs_s;
-  profile.substrate_s += rest_s;
+  const double pairs_share = pairs_s + rest_s > 0 ? pairs_s / (pairs_s + rest_s) : 0.0;
+  profile.contacts_s += run_s * pairs_share;
+  profile.substrate_s += run_s * (1.0 - pairs_share);
   return steps_done;
 }
 

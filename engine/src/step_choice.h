@@ -11,8 +11,13 @@
 // So World::advance times each chunk, keeps a smoothed cost per step of each option, runs the
 // cheapest, and now and then runs another once to see whether that has changed: after 16
 // chunks, and after twice as many each time the probe confirms the choice, up to 256; a probe
-// that wins moves the choice and starts again at 16. The probe goes to the option measured
-// longest ago. The option in use is re-timed every chunk, so one that turns slow is left at once.
+// that wins clearly (by kClearGain) moves the choice and starts again at 16. The probe goes to the
+// option measured longest ago. The option in use is re-timed every chunk, so one that turns slow
+// is left at once. Two options that cost the same (the pool with and without sleeping while too
+// few grains sleep to skip any) still swap places on the noise, but that swap keeps the interval:
+// restarting it at 16 each time brought the probes of one thread back every 16-32 chunks, and
+// the study's protocol ran 3 % of its steps on one thread at up to 1.7x the pool's cost
+// (session 19).
 #pragma once
 #include <algorithm>
 #include <array>
@@ -28,6 +33,7 @@ class StepChoice {
   static constexpr int kOptions = 4;
   static constexpr std::int64_t kChunkSteps = 1000;  // N = 1000: about 15 ms of steps
   static constexpr int kFirstProbeAfter = 16, kLongestProbeInterval = 256;  // chunks
+  static constexpr double kClearGain = 0.97;  // a move restarts the probes if the new cost is below this share
 
   // The option for the next chunk, among those in `available` (a set of options: bit o stands
   // for option o). Unmeasured options run first, the fullest set first (pool and sleeping, as
@@ -57,10 +63,10 @@ class StepChoice {
     if (all_measured()) {
       if (next_probe_ == 0) {  // every option just measured
         next_probe_ = chunks_ + interval_;
-      } else if (cheapest() != best_before) {  // the choice moved
-        interval_ = kFirstProbeAfter;
+      } else if (cheapest() != best_before && cost_s_[cheapest()] < kClearGain * cost_s_[best_before]) {
+        interval_ = kFirstProbeAfter;  // the choice moved: the host changed, look again soon
         next_probe_ = chunks_ + interval_;
-      } else if (probing_) {  // confirmed: look again later
+      } else if (probing_) {  // confirmed, or a tie: look again later
         interval_ = std::min(2 * interval_, std::int64_t(kLongestProbeInterval));
         next_probe_ = chunks_ + interval_;
       }

@@ -18,7 +18,10 @@ namespace pillar {
 class ThreadSplit {
  public:
   static constexpr int kSampleEvery = 8;  // steps
-  static constexpr int kLookEvery = 16;   // sampled steps
+  // Sampled steps from one redraw to the next: 1024 steps. A run of steps in one pool job
+  // (pooled_run.cpp) ends at each redraw, and setting up a run (the free blocks of run_gaps.h)
+  // took about 60 us at N = 1000 in session 19, 3 % of the run when it was every 128 steps.
+  static constexpr int kLookEvery = 128;
 
   // An even split of `blocks` between `slices`; keeps the current runs if nothing changed.
   void prepare(int blocks, int slices) {

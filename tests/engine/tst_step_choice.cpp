@@ -4,6 +4,7 @@
 #include <QtTest>
 
 #include <array>
+#include <cmath>
 
 #include "step_choice.h"
 
@@ -111,6 +112,36 @@ class TstStepChoice : public QObject {
     }
     QVERIFY2(chunks_until_moved <= 3 * (kLongest + kFirst), qPrintable(QString::number(chunks_until_moved)));
     QCOMPARE(run_chunks(choice, kAll, kFirst - 1, stopped)[kPool | kSleep], kFirst - 1);
+  }
+
+  // The pool with and without sleeping at the same cost (too few grains sleep to skip any), the
+  // two swapping places on a 1 % noise, one thread 1.5x slower: the ties do not restart the
+  // probes, so one thread runs about as often as with one clear winner (10 probes in 2000
+  // chunks, two thirds of them on one thread): 8 here, where restarting at every swap ran 34.
+  void tiesDoNotBringTheProbesBack() {
+    StepChoice choice;
+    const int chunks = 2000;
+    std::array<int, 4> used{};
+    for (int c = 0; c < chunks; ++c) {
+      const double jitter = 0.01 * std::sin(0.7 * c), other = 0.01 * std::cos(1.9 * c);
+      const std::array<double, 4> cost{1.5e-5, 1e-5 * (1 + jitter), 1.6e-5, 1e-5 * (1 + other)};
+      const int o = choice.next(kAll);
+      ++used[o];
+      choice.record(o, cost[o]);
+    }
+    const int one_thread = used[0] + used[kSleep];
+    QVERIFY2(one_thread <= 12, qPrintable(QString::number(one_thread)));
+    QVERIFY2(one_thread >= 4, qPrintable(QString::number(one_thread)));  // still probed
+    // A clear gain still moves the choice at once and restarts the probes: one thread turns
+    // cheapest (the host took the second vCPU) and runs within a chunk of the pool's next timing.
+    int pooled_after = 0;
+    for (int c = 0; c < 50; ++c) {
+      const std::array<double, 4> cost{1.5e-5, 2.5e-5, 1.6e-5, 2.5e-5};
+      const int o = choice.next(kAll);
+      if (c >= 3 && (o & kPool)) ++pooled_after;
+      choice.record(o, cost[o]);
+    }
+    QVERIFY2(pooled_after <= 4, qPrintable(QString::number(pooled_after)));
   }
 
   // Options that stop being offered (sleeping switched off by the user) are never chosen.

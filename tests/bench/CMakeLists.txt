@@ -17,11 +17,13 @@ add_executable(bench_layout bench_layout.cpp)
 target_link_libraries(bench_layout PRIVATE pillar_engine)
 add_executable(bench_threads bench_threads.cpp)
 target_link_libraries(bench_threads PRIVATE pillar_engine)
+add_executable(bench_host bench_host.cpp)
+target_link_libraries(bench_host PRIVATE pillar_engine Threads::Threads)
 
 # Each program prints its options for --help and refuses one it does not know (before it runs
 # anything: a misspelt option used to start the default benchmark).
 foreach(bench bench_engine bench_analysis bench_render bench_packing bench_sleep bench_work_precision bench_layout
-        bench_threads)
+        bench_threads bench_host)
   add_test(NAME ${bench}_help COMMAND ${bench} --help)
   add_test(NAME ${bench}_unknown_option COMMAND ${bench} --no-such-option 1)
   set_tests_properties(${bench}_help PROPERTIES LABELS fast TIMEOUT 60 PASS_REGULAR_EXPRESSION "usage: ${bench}"

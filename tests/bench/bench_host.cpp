@@ -1,0 +1,134 @@
+// bench_host: what the host lends this machine right now, to read next to any other benchmark's
+// figures. On this shared VM the two vCPUs are, by turns, two cores, the two threads of one core,
+// or threads whose core runs another guest's work too (session 19, README Benchmarks), and that
+// moves two threads at N = 1000 between 1.2x and 1.9x one thread. For each sample, with every
+// thread pinned:
+//   round_trip_ns   an empty hand-over between CPU 0 and CPU 1 and back (a cache line each way);
+//   roots_ms        eight independent chains of square roots, alone on each CPU, then on both at
+//                   once (a core's two threads share its root unit: together ~2x alone);
+//   stream_ms       a read-modify-write stream over 128 KB (in L2), alone on each, then together.
+// Prints CSV, one row per sample:
+//   sample,round_trip_ns,roots_alone_ms_cpu0,roots_alone_ms_cpu1,roots_together_ms,stream_alone_ms_cpu0,
+//   stream_alone_ms_cpu1,stream_together_ms,together_over_alone
+// (together: the slower CPU's time; together_over_alone: roots together over the slower alone,
+// about 1 on two cores, about 2 on one core's two threads). Needs two CPUs.
+// Usage: bench_host [--samples 5] [--pause-s 10]
+#include <pthread.h>
+#include <sched.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <thread>
+#include <vector>
+
+#include "bench_common.h"
+
+namespace {
+
+void pin_to(int cpu) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+}
+
+// Eight chains, so that the root unit's throughput, not one root's latency, sets the pace.
+double root_chains(long rounds) {
+  double a[8];
+  for (int k = 0; k < 8; ++k) a[k] = 1.0 + k;
+  for (long i = 0; i < rounds; ++i)
+    for (double& v : a) v = 0.5 * std::sqrt(v * v + 1.0) + 0.3;
+  double sum = 0;
+  for (double v : a) sum += v;
+  return sum;
+}
+
+double l2_stream(long passes) {
+  std::vector<double> v(16384, 1.0);  // 128 KB
+  double sum = 0;
+  for (long p = 0; p < passes; ++p) {
+    for (double& x : v) x = x * 1.0000001 + 0.5;
+    sum += v[size_t(p) % v.size()];
+  }
+  return sum;
+}
+
+template <class F>
+double ms_on(int cpu, F work) {
+  pin_to(cpu);
+  const auto t0 = std::chrono::steady_clock::now();
+  volatile double keep = work();
+  (void)keep;
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The slower of the two CPUs running `work` at the same time.
+template <class F>
+double ms_together(F work) {
+  double other = 0;
+  std::thread t([&] { other = ms_on(1, work); });
+  const double mine = ms_on(0, work);
+  t.join();
+  return std::max(mine, other);
+}
+
+double round_trip_ns() {
+  alignas(64) static std::atomic<long> ping{0};
+  alignas(64) static std::atomic<long> pong{0};
+  const long trips = 100000, base = ping.load();
+  std::thread t([&] {
+    pin_to(1);
+    for (long i = base + 1; i <= base + trips; ++i) {
+      while (ping.load(std::memory_order_acquire) != i) {
+      }
+      pong.store(i, std::memory_order_release);
+    }
+  });
+  pin_to(0);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long i = base + 1; i <= base + trips; ++i) {
+    ping.store(i, std::memory_order_release);
+    while (pong.load(std::memory_order_acquire) != i) {
+    }
+  }
+  const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / trips;
+  t.join();
+  return ns;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bench::check_options(argc, argv, {"--samples", "--pause-s"});
+  int samples = 5;
+  double pause_s = 10;
+  for (int k = 1; k + 1 < argc; k += 2) {
+    if (!std::strcmp(argv[k], "--samples")) samples = std::atoi(argv[k + 1]);
+    else if (!std::strcmp(argv[k], "--pause-s")) pause_s = std::atof(argv[k + 1]);
+  }
+  if (std::thread::hardware_concurrency() < 2) {
+    std::fprintf(stderr, "bench_host: needs two CPUs, this machine has %u\n", std::thread::hardware_concurrency());
+    return 2;
+  }
+  if (samples < 1 || !(pause_s >= 0)) {
+    std::fprintf(stderr, "bench_host: --samples must be at least 1 and --pause-s at least 0\n");
+    return 2;
+  }
+  auto roots = [] { return root_chains(4000000); };
+  auto stream = [] { return l2_stream(4000); };
+  std::printf("sample,round_trip_ns,roots_alone_ms_cpu0,roots_alone_ms_cpu1,roots_together_ms,"
+              "stream_alone_ms_cpu0,stream_alone_ms_cpu1,stream_together_ms,together_over_alone\n");
+  for (int s = 1; s <= samples; ++s) {
+    const double trip = round_trip_ns();
+    const double r0 = ms_on(0, roots), r1 = ms_on(1, roots), r2 = ms_together(roots);
+    const double m0 = ms_on(0, stream), m1 = ms_on(1, stream), m2 = ms_together(stream);
+    std::printf("%d,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.2f\n", s, trip, r0, r1, r2, m0, m1, m2, r2 / std::max(r0, r1));
+    std::fflush(stdout);
+    if (s < samples) std::this_thread::sleep_for(std::chrono::duration<double>(pause_s));
+  }
+}

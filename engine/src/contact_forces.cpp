@@ -319,7 +319,8 @@ bool World::Impl::blocked_order() {
     for (int b = 0; b < blocks; ++b) t.spill_end[b] = std::min(g.size(), (b + 1) * force_block);
     t.reach_ok = true;
     // The list is sorted by i, so i's block only moves forward: no division per pair (force_block
-    // is not a constant, and three integer divisions per pair were most of a run's set-up cost).
+    // is not a constant; three integer divisions per pair cost each run of steps, which redoes
+    // this in its slots, about 6 of its 40 us of set-up at N = 1000 in session 19).
     int b = 0;           // blocks whose pairs have started
     int block_of_i = -1;  // the block of the current i, [block_end - force_block, block_end)
     int block_end = 0;

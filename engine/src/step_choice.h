@@ -15,9 +15,8 @@
 // option measured longest ago. The option in use is re-timed every chunk, so one that turns slow
 // is left at once. Two options that cost the same (the pool with and without sleeping while too
 // few grains sleep to skip any) still swap places on the noise, but that swap keeps the interval:
-// restarting it at 16 each time brought the probes of one thread back every 16-32 chunks, and
-// the study's protocol ran 3 % of its steps on one thread at up to 1.7x the pool's cost
-// (session 19).
+// restarting it at 16 each time brought the probes of one thread back every 16-32 chunks
+// (session 19; in tst_step_choice's tie, 34 chunks of 2000 on one thread against 8).
 #pragma once
 #include <algorithm>
 #include <array>

@@ -2,8 +2,8 @@
 // figures. On this shared VM the two vCPUs are, by turns, two cores, the two threads of one core,
 // or threads whose core runs another guest's work too (session 19, README Benchmarks), and that
 // moves two threads at N = 1000 between 1.2x and 1.9x one thread. For each sample, with every
-// thread pinned:
-//   round_trip_ns   an empty hand-over between CPU 0 and CPU 1 and back (a cache line each way);
+// thread pinned to the first two CPUs the process may use ("cpu0" and "cpu1" below):
+//   round_trip_ns   an empty hand-over from one to the other and back (a cache line each way);
 //   roots_ms        eight independent chains of square roots, alone on each CPU, then on both at
 //                   once (a core's two threads share its root unit: together ~2x alone);
 //   stream_ms       a read-modify-write stream over 128 KB (in L2), alone on each, then together.
@@ -13,9 +13,6 @@
 // (together: the slower CPU's time; together_over_alone: roots together over the slower alone,
 // about 1 on two cores, about 2 on one core's two threads). Needs two CPUs.
 // Usage: bench_host [--samples 5] [--pause-s 10]
-#include <pthread.h>
-#include <sched.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -27,15 +24,9 @@
 #include <vector>
 
 #include "bench_common.h"
+#include "bench_cpus.h"
 
 namespace {
-
-void pin_to(int cpu) {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  CPU_SET(cpu, &set);
-  pthread_setaffinity_np(pthread_self(), sizeof set, &set);
-}
 
 // Eight chains, so that the root unit's throughput, not one root's latency, sets the pace.
 double root_chains(long rounds) {
@@ -60,43 +51,49 @@ double l2_stream(long passes) {
 
 template <class F>
 double ms_on(int cpu, F work) {
-  pin_to(cpu);
-  const auto t0 = std::chrono::steady_clock::now();
-  volatile double keep = work();
-  (void)keep;
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  double ms = 0;
+  bench::on_cpu(cpu, [&] {
+    const auto t0 = std::chrono::steady_clock::now();
+    volatile double keep = work();
+    (void)keep;
+    ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  });
+  return ms;
 }
 
 // The slower of the two CPUs running `work` at the same time.
 template <class F>
-double ms_together(F work) {
+double ms_together(int cpu_a, int cpu_b, F work) {
   double other = 0;
-  std::thread t([&] { other = ms_on(1, work); });
-  const double mine = ms_on(0, work);
+  std::thread t([&] { other = ms_on(cpu_b, work); });
+  const double mine = ms_on(cpu_a, work);
   t.join();
   return std::max(mine, other);
 }
 
-double round_trip_ns() {
+double round_trip_ns(int cpu_a, int cpu_b) {
   alignas(64) static std::atomic<long> ping{0};
   alignas(64) static std::atomic<long> pong{0};
   const long trips = 100000, base = ping.load();
   std::thread t([&] {
-    pin_to(1);
-    for (long i = base + 1; i <= base + trips; ++i) {
-      while (ping.load(std::memory_order_acquire) != i) {
+    bench::on_cpu(cpu_b, [&] {
+      for (long i = base + 1; i <= base + trips; ++i) {
+        while (ping.load(std::memory_order_acquire) != i) {
+        }
+        pong.store(i, std::memory_order_release);
       }
-      pong.store(i, std::memory_order_release);
-    }
+    });
   });
-  pin_to(0);
-  const auto t0 = std::chrono::steady_clock::now();
-  for (long i = base + 1; i <= base + trips; ++i) {
-    ping.store(i, std::memory_order_release);
-    while (pong.load(std::memory_order_acquire) != i) {
+  double ns = 0;
+  bench::on_cpu(cpu_a, [&] {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long i = base + 1; i <= base + trips; ++i) {
+      ping.store(i, std::memory_order_release);
+      while (pong.load(std::memory_order_acquire) != i) {
+      }
     }
-  }
-  const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / trips;
+    ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / trips;
+  });
   t.join();
   return ns;
 }
@@ -111,10 +108,12 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[k], "--samples")) samples = std::atoi(argv[k + 1]);
     else if (!std::strcmp(argv[k], "--pause-s")) pause_s = std::atof(argv[k + 1]);
   }
-  if (std::thread::hardware_concurrency() < 2) {
-    std::fprintf(stderr, "bench_host: needs two CPUs, this machine has %u\n", std::thread::hardware_concurrency());
+  const std::vector<int> cpus = bench::allowed_cpus();
+  if (cpus.size() < 2) {
+    std::fprintf(stderr, "bench_host: needs two CPUs, this process may use %zu\n", cpus.size());
     return 2;
   }
+  const int a = cpus[0], b = cpus[1];
   if (samples < 1 || !(pause_s >= 0)) {
     std::fprintf(stderr, "bench_host: --samples must be at least 1 and --pause-s at least 0\n");
     return 2;
@@ -124,9 +123,9 @@ int main(int argc, char** argv) {
   std::printf("sample,round_trip_ns,roots_alone_ms_cpu0,roots_alone_ms_cpu1,roots_together_ms,"
               "stream_alone_ms_cpu0,stream_alone_ms_cpu1,stream_together_ms,together_over_alone\n");
   for (int s = 1; s <= samples; ++s) {
-    const double trip = round_trip_ns();
-    const double r0 = ms_on(0, roots), r1 = ms_on(1, roots), r2 = ms_together(roots);
-    const double m0 = ms_on(0, stream), m1 = ms_on(1, stream), m2 = ms_together(stream);
+    const double trip = round_trip_ns(a, b);
+    const double r0 = ms_on(a, roots), r1 = ms_on(b, roots), r2 = ms_together(a, b, roots);
+    const double m0 = ms_on(a, stream), m1 = ms_on(b, stream), m2 = ms_together(a, b, stream);
     std::printf("%d,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.2f\n", s, trip, r0, r1, r2, m0, m1, m2, r2 / std::max(r0, r1));
     std::fflush(stdout);
     if (s < samples) std::this_thread::sleep_for(std::chrono::duration<double>(pause_s));

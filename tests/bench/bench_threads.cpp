@@ -25,9 +25,6 @@
 //                      and the app run)
 // --state: start from the last frame of a trajectory (e.g. the study's protocol, sleeping on as
 // there); without it, the N pillar compressed with S = 1000 to strain 0.02, timed at S = 1000.
-#include <pthread.h>
-#include <sched.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -35,6 +32,7 @@
 #include <vector>
 
 #include "bench_common.h"
+#include "bench_cpus.h"
 #include "pillar/trajectory.h"
 #include "pillar/world.h"
 
@@ -60,32 +58,6 @@ struct Variant {
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
-// Runs f with the calling thread pinned to `cpu` (-1: not pinned), then restores its CPUs.
-template <class F>
-void on_cpu(int cpu, F f) {
-  if (cpu < 0) {
-    f();
-    return;
-  }
-  cpu_set_t before, only;
-  pthread_getaffinity_np(pthread_self(), sizeof before, &before);
-  CPU_ZERO(&only);
-  CPU_SET(cpu, &only);
-  pthread_setaffinity_np(pthread_self(), sizeof only, &only);
-  f();
-  pthread_setaffinity_np(pthread_self(), sizeof before, &before);
-}
-
-// The CPUs this process may run on, in order.
-std::vector<int> allowed_cpus() {
-  cpu_set_t set;
-  std::vector<int> cpus;
-  if (sched_getaffinity(0, sizeof set, &set) != 0) return cpus;
-  for (int c = 0; c < CPU_SETSIZE; ++c)
-    if (CPU_ISSET(c, &set)) cpus.push_back(c);
-  return cpus;
 }
 
 }  // namespace
@@ -118,7 +90,7 @@ int main(int argc, char** argv) {
   n = int(start.x_m.size());
   // The pool's workers start now, before any pinning, which they would otherwise inherit.
   pillar::World(start).set_threads(2);
-  const std::vector<int> cpus = allowed_cpus();
+  const std::vector<int> cpus = bench::allowed_cpus();
   std::vector<std::string> pinned_names;
   for (int c : cpus) pinned_names.push_back("one_thread_on_cpu" + std::to_string(c));
   std::vector<Variant> variants;
@@ -157,7 +129,7 @@ int main(int argc, char** argv) {
       if (!v.run_gaps) w.set_run_gaps(false);
       w.set_sleeping(sleeping);
       double ns = 0;
-      on_cpu(v.cpu, [&] {
+      bench::on_cpu(v.cpu, [&] {
         const auto t0 = std::chrono::steady_clock::now();
         w.advance(steps);
         ns = 1e9 * bench::seconds_since(t0) / double(steps) / double(n);

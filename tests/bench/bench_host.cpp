@@ -6,18 +6,36 @@
 //   round_trip_ns   an empty hand-over from one to the other and back (a cache line each way);
 //   roots_ms        eight independent chains of square roots, alone on each CPU, then on both at
 //                   once (a core's two threads share its root unit: together ~2x alone);
-//   stream_ms       a read-modify-write stream over 128 KB (in L2), alone on each, then together.
+//   stream_ms       a read-modify-write stream over 128 KB (in L2), alone on each, then together;
+//   scatter_ms      pairs of indices into 16 KB, each pair's difference added to one value and
+//                   taken from the other (the pair loop's force sums in miniature), alone on each;
+//   branches_ms     a learned pattern of 4096 branches (the pair loop's test for touching: the
+//                   predictor learns the list's outcomes from one step to the next), alone on each.
 // Prints CSV, one row per sample:
 //   sample,round_trip_ns,roots_alone_ms_cpu0,roots_alone_ms_cpu1,roots_together_ms,stream_alone_ms_cpu0,
-//   stream_alone_ms_cpu1,stream_together_ms,together_over_alone
+//   stream_alone_ms_cpu1,stream_together_ms,together_over_alone,scatter_ms_cpu0,scatter_ms_cpu1,
+//   branches_ms_cpu0,branches_ms_cpu1
 // (together: the slower CPU's time; together_over_alone: roots together over the slower alone,
 // about 1 on two cores, about 2 on one core's two threads). Needs two CPUs.
+// Which columns follow the engine: scatter and branches. In session 20 one thread's step on the
+// study's creep frame moved between 21 and 34-45 ns per grain-step within seconds while the
+// roots, the stream and multiply-add chains said nothing was wrong; 80 samples on each vCPU, each
+// kernel timed right after 1000 steps (a test program): scatter 1.65-1.85x and branches
+// 1.64-1.67x between their fastest and slowest sample, each with a correlation of 0.69-0.72
+// with the step; the roots 1.04-1.07x (0.30-0.54), multiply-add chains 1.07-1.45x (0.21-0.64).
+// The host's other work takes this core's loads, stores and branch predictor, not its arithmetic.
+// bench_host itself, 25 samples each a second after 2000 steps on vCPU 0: scatter 1.94x,
+// branches 1.56x, roots 1.08x between fastest and slowest (the step 1.74x); the correlations
+// are weaker a second later (0.45, 0.09, 0.34): the host changes within seconds. So read scatter
+// and branches for the engine's phase (the lower, the faster), over several samples; the roots
+// for the clock; round_trip for two threads' hand-overs.
 // Usage: bench_host [--samples 5] [--pause-s 10]
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <thread>
@@ -37,6 +55,37 @@ double root_chains(long rounds) {
   double sum = 0;
   for (double v : a) sum += v;
   return sum;
+}
+
+// Pairs of random indices into 2048 values (16 KB, in L1): the dependent loads and the two
+// read-modify-writes per pair, which the force sums do.
+double index_scatter(int rounds) {
+  std::vector<double> x(2048, 1.0), f(2048, 0.0);
+  std::vector<int> index(8192);
+  std::uint32_t h = 12345;
+  for (int& k : index) k = int((h = h * 1664525u + 1013904223u) >> 21);  // 0 .. 2047
+  for (int r = 0; r < rounds; ++r)
+    for (size_t k = 0; k < index.size(); k += 2) {
+      const double d = x[size_t(index[k])] - x[size_t(index[k + 1])];
+      f[size_t(index[k])] += d * 1e-9;
+      f[size_t(index[k + 1])] -= d * 1e-9;
+    }
+  return f[5];
+}
+
+// A fixed random pattern of 4096 branches, run over and over: the predictor can learn it, if it
+// has this core's tables to itself.
+double learned_branches(int rounds) {
+  std::vector<unsigned char> taken(4096);
+  std::uint32_t h = 777;
+  for (unsigned char& t : taken) t = (h = h * 1664525u + 1013904223u) >> 31;
+  long sum = 0;
+  for (int r = 0; r < rounds; ++r)
+    for (int k = 0; k < 4096; ++k) {
+      if (taken[size_t(k)]) sum += k;
+      else sum ^= k;
+    }
+  return double(sum);
 }
 
 double l2_stream(long passes) {
@@ -120,13 +169,19 @@ int main(int argc, char** argv) {
   }
   auto roots = [] { return root_chains(4000000); };
   auto stream = [] { return l2_stream(4000); };
+  auto scatter = [] { return index_scatter(6000); };
+  auto branches = [] { return learned_branches(8000); };
   std::printf("sample,round_trip_ns,roots_alone_ms_cpu0,roots_alone_ms_cpu1,roots_together_ms,"
-              "stream_alone_ms_cpu0,stream_alone_ms_cpu1,stream_together_ms,together_over_alone\n");
+              "stream_alone_ms_cpu0,stream_alone_ms_cpu1,stream_together_ms,together_over_alone,"
+              "scatter_ms_cpu0,scatter_ms_cpu1,branches_ms_cpu0,branches_ms_cpu1\n");
   for (int s = 1; s <= samples; ++s) {
     const double trip = round_trip_ns(a, b);
     const double r0 = ms_on(a, roots), r1 = ms_on(b, roots), r2 = ms_together(a, b, roots);
     const double m0 = ms_on(a, stream), m1 = ms_on(b, stream), m2 = ms_together(a, b, stream);
-    std::printf("%d,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.2f\n", s, trip, r0, r1, r2, m0, m1, m2, r2 / std::max(r0, r1));
+    const double s0 = ms_on(a, scatter), s1 = ms_on(b, scatter);
+    const double b0 = ms_on(a, branches), b1 = ms_on(b, branches);
+    std::printf("%d,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.2f,%.1f,%.1f,%.1f,%.1f\n", s, trip, r0, r1, r2, m0, m1, m2,
+                r2 / std::max(r0, r1), s0, s1, b0, b1);
     std::fflush(stdout);
     if (s < samples) std::this_thread::sleep_for(std::chrono::duration<double>(pause_s));
   }

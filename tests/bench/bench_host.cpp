@@ -57,13 +57,17 @@ double root_chains(long rounds) {
   return sum;
 }
 
+// A fixed pseudo-random sequence (a linear congruential step), so that every run times the same
+// pattern.
+std::uint32_t next_random(std::uint32_t& h) { return h = h * 1664525u + 1013904223u; }
+
 // Pairs of random indices into 2048 values (16 KB, in L1): the dependent loads and the two
 // read-modify-writes per pair, which the force sums do.
 double index_scatter(int rounds) {
   std::vector<double> x(2048, 1.0), f(2048, 0.0);
   std::vector<int> index(8192);
   std::uint32_t h = 12345;
-  for (int& k : index) k = int((h = h * 1664525u + 1013904223u) >> 21);  // 0 .. 2047
+  for (int& k : index) k = int(next_random(h) >> 21);  // 0 .. 2047
   for (int r = 0; r < rounds; ++r)
     for (size_t k = 0; k < index.size(); k += 2) {
       const double d = x[size_t(index[k])] - x[size_t(index[k + 1])];
@@ -78,7 +82,7 @@ double index_scatter(int rounds) {
 double learned_branches(int rounds) {
   std::vector<unsigned char> taken(4096);
   std::uint32_t h = 777;
-  for (unsigned char& t : taken) t = (h = h * 1664525u + 1013904223u) >> 31;
+  for (unsigned char& t : taken) t = next_random(h) >> 31;
   long sum = 0;
   for (int r = 0; r < rounds; ++r)
     for (int k = 0; k < 4096; ++k) {

@@ -63,6 +63,7 @@ add_library(pillar_gui STATIC
   sim/sim_worker.cpp
   sim/work_precision_table.cpp
   ui/affine_local.cpp
+  ui/launch_options.cpp
   ui/viewport_widget.cpp
   ui/plot_panel.cpp
   ui/parameter_panel.cpp

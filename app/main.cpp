@@ -1,14 +1,8 @@
-// pillarlab: the desktop app. Options (all optional):
-//   --n N --seed S --speedup S --dt DT   the first run (default: the study's N = 1000 pillar, with
-//                                  the fastest dt and S within the noise floor, see README)
-//   --play                         start compressing at once
-//   --field NAME                   species, v, j2, d2min, fn, ft, friction
-//   --inspect K                    select grain K for the inspector
-//   --presentation                 start in presentation mode
-//   --panel NAME                   plots, parameters or inspector
-//   --screenshot FILE --after-steps K   grab the window once K steps have run, then quit
-// `pillarlab --headless <command> ...` is pillarlab-cli (run, render, ...): no display is opened.
+// pillarlab: the desktop app. Its options are declared in ui/launch_options.cpp (`pillarlab
+// --help` lists them, with or without a display); every value is checked there before a window
+// opens. `pillarlab --headless <command> ...` is pillarlab-cli (run, render, ...): no display.
 #include <QApplication>
+#include <QCoreApplication>
 #include <QCommandLineParser>
 #include <QSurfaceFormat>
 #include <QTimer>
@@ -18,8 +12,10 @@
 #include <string>
 #include <vector>
 #include <filesystem>
+#include <variant>
 #include <unistd.h>
 
+#include "launch_options.h"
 #include "main_window.h"
 #include "pillar/errors.h"
 #include "scene_builder.h"
@@ -37,10 +33,34 @@ int exec_headless(int argc, char** argv) {
   std::fprintf(stderr, "pillarlab --headless: cannot start %s (%s)\n", cli.c_str(), std::strerror(errno));
   return 1;
 }
+
+// Whether -platform (Qt's own option, taken by QApplication) is on the command line.
+bool argv_names_platform(int argc, char** argv) {
+  for (int k = 1; k < argc; ++k)
+    if (std::string(argv[k]) == "-platform" || std::string(argv[k]) == "--platform") return true;
+  return false;
+}
+
+bool argv_asks_help(int argc, char** argv) {
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    if (a == "-h" || a == "--help" || a == "--help-all" || a == "-?") return true;
+  }
+  return false;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "--headless") return exec_headless(argc, argv);
+  if (!ui::display_available(argv_names_platform(argc, argv))) {
+    // Without a display QApplication would abort with Qt's plugin message; --help needs none.
+    QCoreApplication core(argc, argv);
+    QCommandLineParser parser;
+    ui::add_launch_options(parser);
+    if (argv_asks_help(argc, argv)) parser.process(core);  // prints the help and exits
+    std::fprintf(stderr, "%s\n", qPrintable(ui::no_display_message()));
+    return 2;
+  }
   QSurfaceFormat format;  // before QApplication (design.md)
   format.setVersion(3, 3);
   format.setProfile(QSurfaceFormat::CoreProfile);
@@ -49,54 +69,41 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);
   QApplication::setApplicationName("PillarLab");
   QCommandLineParser parser;
-  parser.addHelpOption();
-  parser.addOptions({{"n", "number of grains", "N", "1000"}, {"seed", "packing seed", "S", "1"},
-                     {"speedup", "bar speed-up (default: the fastest within the noise floor)", "S"},
-                     {"dt", "time step in s (default: the fastest within the noise floor)", "DT"},
-                     {"play", "start compressing at once"},
-                     {"field", "colour field", "NAME", "v"}, {"screenshot", "grab the window to FILE", "FILE"},
-                     {"after-steps", "steps before the screenshot", "K", "300"},
-                     {"inspect", "select grain K for the inspector", "K"},
-                     {"presentation", "start in presentation mode (full screen, view and curve side by side)"},
-                     {"panel", "the side panel to show: plots, parameters or inspector", "NAME", "plots"}});
-  parser.process(app);
-  pillar::Params p;
-  p.n_grains = parser.value("n").toInt();
-  p.seed = parser.value("seed").toULongLong();
+  ui::add_launch_options(parser);
+  parser.process(app);  // --help, and unknown options refused with Qt's message
   // Defaults: the fastest setting whose error bench_work_precision found within the noise floor
   // of the study's own settings (model.md §5), or the next tier if none is (WorkPrecisionTable::
   // default_setting: 2 x the floor, 2 %, 5 %); S = 100 without a table.
-  p.bar_speedup = 100;
+  pillar::Params defaults;
+  defaults.bar_speedup = 100;
   if (const auto best = sim::WorkPrecisionTable::builtin().default_setting()) {
-    p.bar_speedup = best->speedup;
-    p.dt_s = best->dt_s;
+    defaults.bar_speedup = best->speedup;
+    defaults.dt_s = best->dt_s;
   }
-  if (parser.isSet("speedup")) p.bar_speedup = parser.value("speedup").toDouble();
-  if (parser.isSet("dt")) p.dt_s = parser.value("dt").toDouble();
-  try {
-    pillar::validate(p);
-  } catch (const pillar::ParamError& e) {
-    qCritical("%s", e.what());
-    return 1;
+  const auto read = ui::read_launch_options(parser, defaults);
+  if (const auto* why = std::get_if<QString>(&read)) {
+    std::fprintf(stderr, "pillarlab: %s\n", qPrintable(*why));
+    return 2;
   }
-  ui::MainWindow window(p);
-  if (auto f = render::field_from_name(parser.value("field"))) window.set_field(*f);
+  const ui::LaunchOptions& o = std::get<ui::LaunchOptions>(read);
+  ui::MainWindow window(o.params);
+  window.set_field(o.field);
   window.show();
-  if (parser.isSet("inspect")) window.viewport().select_grain(parser.value("inspect").toInt());
-  if (parser.isSet("presentation")) window.set_presentation(true);
-  window.show_panel(parser.value("panel"));
-  if (parser.isSet("play")) window.toggle_play();
-  if (parser.isSet("screenshot")) {
-    const QString file = parser.value("screenshot");
-    const long steps = parser.value("after-steps").toLong();
-    if (!parser.isSet("play")) window.toggle_play();
+  if (o.inspect_grain >= 0) window.viewport().select_grain(o.inspect_grain);
+  if (o.presentation) window.set_presentation(true);
+  window.show_panel(o.panel);
+  if (o.play) window.toggle_play();
+  if (!o.screenshot_file.isEmpty()) {
+    const QString file = o.screenshot_file;
+    const long steps = o.screenshot_after_steps;
+    if (!o.play) window.toggle_play();
     auto* poll = new QTimer(&window);
     QObject::connect(poll, &QTimer::timeout, &window, [&window, file, steps, poll] {
       const sim::Snapshot* s = window.viewport().current();
       if (!s || s->step < steps) return;
       poll->stop();
       QTimer::singleShot(300, &window, [&window, file] {  // one more repaint with the newest frame
-        window.grab().save(file);
+        if (!window.grab().save(file)) std::fprintf(stderr, "pillarlab: cannot write the screenshot %s\n", qPrintable(file));
         if (qEnvironmentVariableIsSet("PILLARLAB_DEBUG_VIEW")) window.viewport().grab_with_overlay().save(file + ".view.png");
         QApplication::quit();
       });

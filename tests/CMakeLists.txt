@@ -68,7 +68,10 @@ add_test(NAME tst_sim_worker COMMAND tst_sim_worker)
 add_executable(tst_work_precision_table app/tst_work_precision_table.cpp)
 target_link_libraries(tst_work_precision_table PRIVATE pillar_gui Qt6::Test)
 add_test(NAME tst_work_precision_table COMMAND tst_work_precision_table)
-set_tests_properties(tst_snapshot_buffer tst_sim_worker tst_work_precision_table PROPERTIES LABELS fast TIMEOUT 600
+add_executable(tst_launch_options app/tst_launch_options.cpp)
+target_link_libraries(tst_launch_options PRIVATE pillar_gui Qt6::Test)
+add_test(NAME tst_launch_options COMMAND tst_launch_options)
+set_tests_properties(tst_snapshot_buffer tst_sim_worker tst_work_precision_table tst_launch_options PROPERTIES LABELS fast TIMEOUT 600
   ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 
 # The real window needs an X server: run under xvfb-run (QOpenGLWidget crashes offscreen).
@@ -88,3 +91,12 @@ endif()
 add_test(NAME headless_alias COMMAND env -u DISPLAY -u WAYLAND_DISPLAY $<TARGET_FILE:pillarlab>
   --headless pack --n 100 --seed 1 --out ${CMAKE_CURRENT_BINARY_DIR}/headless_alias_pack.h5 --quiet)
 set_tests_properties(headless_alias PROPERTIES LABELS fast TIMEOUT 120)
+# Without any display the app says so and what to run instead, and --help still works.
+add_test(NAME gui_without_display COMMAND env -u DISPLAY -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM $<TARGET_FILE:pillarlab>)
+set_tests_properties(gui_without_display PROPERTIES LABELS fast TIMEOUT 60 WILL_FAIL TRUE)
+add_test(NAME gui_without_display_message COMMAND env -u DISPLAY -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM $<TARGET_FILE:pillarlab>)
+set_tests_properties(gui_without_display_message PROPERTIES LABELS fast TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "no display to open the window on.*--headless run")
+add_test(NAME gui_help_without_display COMMAND env -u DISPLAY -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM $<TARGET_FILE:pillarlab> --help)
+set_tests_properties(gui_help_without_display PROPERTIES LABELS fast TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "--screenshot <FILE>.*--after-steps")

@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "pillar/errors.h"
+#include "pillar/packing.h"
 #include "pillar/param_info.h"
 
 namespace ui {
@@ -115,6 +116,15 @@ std::optional<pillar::Params> ParameterPanel::edited(QString* why) const {
     pillar::validate(p);
   } catch (const pillar::ParamError& e) {
     if (why) *why = e.what();
+    return std::nullopt;
+  }
+  // validate() allows a few grains (a given packing, e.g. an opened trajectory); a new N or seed
+  // means a new packing, and the generator needs more.
+  const bool repack = p.n_grains != current_.n_grains || p.seed != current_.seed;
+  if (repack && (p.n_grains < pillar::kPackingMinGrains || p.n_grains > pillar::kPackingMaxGrains)) {
+    if (why)
+      *why = QString("number of grains N (--n) = %1: a new packing needs %2 to %3 grains")
+                 .arg(p.n_grains).arg(pillar::kPackingMinGrains).arg(pillar::kPackingMaxGrains);
     return std::nullopt;
   }
   return p;

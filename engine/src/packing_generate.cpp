@@ -95,8 +95,9 @@ PackingOptions packing_options_for(const Params& p) {
 }
 
 Packing generate_packing(const PackingOptions& opt, double d_large_m, const ProgressFn& progress) {
-  if (opt.n < 50 || opt.n > 200000)
-    throw ParamError("the packing generator takes N = 50 to 200000 grains; N = " + std::to_string(opt.n) + " was asked for");
+  if (opt.n < kPackingMinGrains || opt.n > kPackingMaxGrains)
+    throw ParamError("the packing generator takes N = " + std::to_string(kPackingMinGrains) + " to " +
+                     std::to_string(kPackingMaxGrains) + " grains; N = " + std::to_string(opt.n) + " was asked for");
   if (!(opt.small_over_large > 0.2 && opt.small_over_large < 1.0))
     throw ParamError("d/D must lie between 0.2 and 1");
   auto report = [&](double f, const std::string& msg) {

@@ -90,6 +90,14 @@ class TstMainWindow : public QObject {
     QVERIFY(!panel.apply_enabled());
     panel.set_text("mu-g", "0.1");
     QVERIFY(panel.apply_enabled());
+    // validate() allows N = 10 (a given packing), but a new N means a new packing: refused here,
+    // not later on the engine thread.
+    panel.set_text("n", "10");
+    QVERIFY(!panel.edited(&why));
+    QVERIFY2(why.contains("50 to 200000"), qPrintable(why));
+    QVERIFY(!panel.apply_enabled());
+    panel.set_text("n", "1000");
+    QVERIFY(panel.apply_enabled());
   }
 };
 

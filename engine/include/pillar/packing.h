@@ -30,6 +30,10 @@ struct Packing {
   bool jammed_neighbour_certified = false;
 };
 
+// The generator's range of N (a World also runs a given packing of fewer grains).
+inline constexpr int kPackingMinGrains = 50;
+inline constexpr int kPackingMaxGrains = 200000;
+
 struct PackingOptions {
   int n = 1000;
   std::uint64_t seed = 1;

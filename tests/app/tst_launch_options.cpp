@@ -1,0 +1,105 @@
+// The desktop app's command line: every bad value is refused before a window opens, with a
+// message naming the option, what it got and what is allowed; good values reach the options.
+#include <QtTest>
+
+#include "launch_options.h"
+
+namespace {
+// Parses `args` (without the program name) as pillarlab would.
+std::variant<ui::LaunchOptions, QString> read(const QStringList& args) {
+  QCommandLineParser parser;
+  ui::add_launch_options(parser);
+  if (!parser.parse(QStringList{"pillarlab"} + args)) return "parse error: " + parser.errorText();
+  return ui::read_launch_options(parser, pillar::Params{});
+}
+
+QString refusal(const QStringList& args) {
+  const auto r = read(args);
+  const QString* why = std::get_if<QString>(&r);
+  return why ? *why : QString();
+}
+}  // namespace
+
+class TstLaunchOptions : public QObject {
+  Q_OBJECT
+ private slots:
+  void defaultsAreTheStudysPillar() {
+    const auto r = read({});
+    QVERIFY(std::holds_alternative<ui::LaunchOptions>(r));
+    const auto& o = std::get<ui::LaunchOptions>(r);
+    QCOMPARE(o.params.n_grains, 1000);
+    QCOMPARE(o.params.seed, std::uint64_t(1));
+    QCOMPARE(o.field, render::Field::Speed);
+    QCOMPARE(o.panel, QString("plots"));
+    QCOMPARE(o.inspect_grain, -1);
+    QVERIFY(o.screenshot_file.isEmpty() && !o.play && !o.presentation);
+  }
+
+  void goodValuesReachTheOptions() {
+    const auto r = read({"--n", "2000", "--seed", "7", "--speedup", "30", "--dt", "2e-5", "--field", "D2min",
+                         "--panel", "Inspector", "--inspect", "1999", "--screenshot", "a.png", "--after-steps", "0",
+                         "--play", "--presentation"});
+    QVERIFY2(std::holds_alternative<ui::LaunchOptions>(r), qPrintable(refusal({})));
+    const auto& o = std::get<ui::LaunchOptions>(r);
+    QCOMPARE(o.params.n_grains, 2000);
+    QCOMPARE(o.params.seed, std::uint64_t(7));
+    QCOMPARE(o.params.bar_speedup, 30.0);
+    QCOMPARE(o.params.dt_s, 2e-5);
+    QCOMPARE(o.field, render::Field::D2min);
+    QCOMPARE(o.panel, QString("inspector"));
+    QCOMPARE(o.inspect_grain, 1999);
+    QCOMPARE(o.screenshot_file, QString("a.png"));
+    QCOMPARE(o.screenshot_after_steps, 0L);
+    QVERIFY(o.play && o.presentation);
+  }
+
+  void badNumbersAreNamed_data() {
+    QTest::addColumn<QStringList>("args");
+    QTest::addColumn<QStringList>("expected");  // every one of these in the message
+    QTest::newRow("n text") << QStringList{"--n", "abc"} << QStringList{"--n", "'abc'", "whole number", "50 to 200000"};
+    QTest::newRow("n not whole") << QStringList{"--n", "1e3"} << QStringList{"--n", "'1e3'", "whole number"};
+    QTest::newRow("n too few to pack") << QStringList{"--n", "10"} << QStringList{"--n", "10", "allowed: 50 to 200000"};
+    QTest::newRow("n too many") << QStringList{"--n", "300000"} << QStringList{"300000", "allowed: 50 to 200000"};
+    QTest::newRow("seed negative") << QStringList{"--seed", "-1"} << QStringList{"--seed", "'-1'", "from 0"};
+    QTest::newRow("speedup text") << QStringList{"--speedup", "fast"} << QStringList{"--speedup", "'fast'", "number"};
+    QTest::newRow("speedup range") << QStringList{"--speedup", "0"} << QStringList{"speed-up", "allowed"};
+    QTest::newRow("dt text") << QStringList{"--dt", "1us"} << QStringList{"--dt", "'1us'", "seconds"};
+    QTest::newRow("dt unstable") << QStringList{"--dt", "1e-2"} << QStringList{"dt"};
+    QTest::newRow("field") << QStringList{"--field", "temperature"}
+                           << QStringList{"--field", "'temperature'", "species, v, j2, d2min, fn, ft, friction"};
+    QTest::newRow("panel") << QStringList{"--panel", "forces"} << QStringList{"--panel", "'forces'", "plots, parameters, inspector"};
+    QTest::newRow("inspect past N") << QStringList{"--n", "100", "--inspect", "100"} << QStringList{"--inspect", "allowed: 0 to 99"};
+    QTest::newRow("inspect text") << QStringList{"--inspect", "first"} << QStringList{"--inspect", "'first'"};
+    QTest::newRow("after-steps negative") << QStringList{"--after-steps", "-5"} << QStringList{"--after-steps", "'-5'"};
+    QTest::newRow("screenshot empty") << QStringList{"--screenshot", ""} << QStringList{"--screenshot", "file name"};
+  }
+  void badNumbersAreNamed() {
+    QFETCH(QStringList, args);
+    QFETCH(QStringList, expected);
+    const QString why = refusal(args);
+    QVERIFY2(!why.isEmpty(), qPrintable(args.join(' ') + " was accepted"));
+    for (const QString& e : expected) QVERIFY2(why.contains(e), qPrintable(QString("'%1' not in: %2").arg(e, why)));
+  }
+
+  void displayIsFoundFromTheEnvironment() {
+    const QByteArray saved[] = {qgetenv("DISPLAY"), qgetenv("WAYLAND_DISPLAY"), qgetenv("QT_QPA_PLATFORM")};
+    qunsetenv("DISPLAY");
+    qunsetenv("WAYLAND_DISPLAY");
+    qunsetenv("QT_QPA_PLATFORM");
+    const bool none = ui::display_available(false);
+    const bool with_platform_option = ui::display_available(true);
+    qputenv("DISPLAY", ":0");
+    const bool x11 = ui::display_available(false);
+    qunsetenv("DISPLAY");
+    qputenv("QT_QPA_PLATFORM", "offscreen");
+    const bool offscreen = ui::display_available(false);
+    const char* names[] = {"DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM"};
+    for (int k = 0; k < 3; ++k) saved[k].isNull() ? qunsetenv(names[k]) : qputenv(names[k], saved[k]);
+    QVERIFY(!none);
+    QVERIFY(with_platform_option && x11 && offscreen);
+    QVERIFY(ui::no_display_message().contains("--headless"));
+  }
+};
+
+QTEST_GUILESS_MAIN(TstLaunchOptions)
+#include "tst_launch_options.moc"

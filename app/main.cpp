@@ -17,8 +17,6 @@
 
 #include "launch_options.h"
 #include "main_window.h"
-#include "pillar/errors.h"
-#include "scene_builder.h"
 #include "work_precision_table.h"
 
 namespace {

@@ -2,6 +2,7 @@
 
 #include <QStringList>
 #include <cstdlib>
+#include <optional>
 
 #include "pillar/errors.h"
 #include "pillar/packing.h"

@@ -1,6 +1,7 @@
 #include "launch_options.h"
 
 #include <QStringList>
+#include <climits>
 #include <cstdlib>
 #include <optional>
 
@@ -56,10 +57,11 @@ std::variant<LaunchOptions, QString> read_launch_options(const QCommandLineParse
   LaunchOptions o;
   o.params = defaults;
   const auto n = whole_number(parser.value("n"));
-  const QString n_range = QString("%1 to %2").arg(pillar::kPackingMinGrains).arg(pillar::kPackingMaxGrains);
-  if (!n) return not_a_number("n", parser.value("n"), "a whole number of grains (" + n_range + ")");
-  if (*n < pillar::kPackingMinGrains || *n > pillar::kPackingMaxGrains)  // the app always packs its first pillar
-    return QString("--n: %1 grains is out of range; allowed: %2").arg(*n).arg(n_range);
+  if (!n)
+    return not_a_number("n", parser.value("n"),
+                        QString("a whole number of grains (%1 to %2)").arg(pillar::kPackingMinGrains).arg(pillar::kPackingMaxGrains));
+  if (*n < INT_MIN || *n > INT_MAX)
+    return QString("--n: %1 grains is out of range; allowed: %2 to %3").arg(*n).arg(pillar::kPackingMinGrains).arg(pillar::kPackingMaxGrains);
   o.params.n_grains = int(*n);
   const auto seed = whole_number(parser.value("seed"));
   if (!seed || *seed < 0) return not_a_number("seed", parser.value("seed"), "a whole number from 0");
@@ -75,7 +77,8 @@ std::variant<LaunchOptions, QString> read_launch_options(const QCommandLineParse
     o.params.dt_s = *dt;
   }
   try {
-    pillar::validate(o.params);  // the ranges and the dt limit, with the engine's own messages
+    pillar::check_packing_size(o.params.n_grains);  // the app always packs its first pillar
+    pillar::validate(o.params);  // the other ranges and the dt limit, with the engine's own messages
   } catch (const pillar::ParamError& e) {
     return QString::fromUtf8(e.what());
   }

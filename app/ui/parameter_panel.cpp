@@ -114,17 +114,11 @@ std::optional<pillar::Params> ParameterPanel::edited(QString* why) const {
   p.lever_arm = lever_->currentIndex() == 1 ? pillar::LeverArm::Radius : pillar::LeverArm::HalfDistance;
   try {
     pillar::validate(p);
+    // validate() allows a few grains (a given packing, e.g. an opened trajectory); a new N or
+    // seed means a new packing, and the generator needs more.
+    if (p.n_grains != current_.n_grains || p.seed != current_.seed) pillar::check_packing_size(p.n_grains);
   } catch (const pillar::ParamError& e) {
     if (why) *why = e.what();
-    return std::nullopt;
-  }
-  // validate() allows a few grains (a given packing, e.g. an opened trajectory); a new N or seed
-  // means a new packing, and the generator needs more.
-  const bool repack = p.n_grains != current_.n_grains || p.seed != current_.seed;
-  if (repack && (p.n_grains < pillar::kPackingMinGrains || p.n_grains > pillar::kPackingMaxGrains)) {
-    if (why)
-      *why = QString("number of grains N (--n) = %1: a new packing needs %2 to %3 grains")
-                 .arg(p.n_grains).arg(pillar::kPackingMinGrains).arg(pillar::kPackingMaxGrains);
     return std::nullopt;
   }
   return p;

@@ -94,10 +94,14 @@ PackingOptions packing_options_for(const Params& p) {
   return opt;
 }
 
+void check_packing_size(int n) {
+  if (n < kPackingMinGrains || n > kPackingMaxGrains)
+    throw ParamError("number of grains N (--n) = " + std::to_string(n) + ": a new packing needs " +
+                     std::to_string(kPackingMinGrains) + " to " + std::to_string(kPackingMaxGrains) + " grains");
+}
+
 Packing generate_packing(const PackingOptions& opt, double d_large_m, const ProgressFn& progress) {
-  if (opt.n < kPackingMinGrains || opt.n > kPackingMaxGrains)
-    throw ParamError("the packing generator takes N = " + std::to_string(kPackingMinGrains) + " to " +
-                     std::to_string(kPackingMaxGrains) + " grains; N = " + std::to_string(opt.n) + " was asked for");
+  check_packing_size(opt.n);
   if (!(opt.small_over_large > 0.2 && opt.small_over_large < 1.0))
     throw ParamError("d/D must lie between 0.2 and 1");
   auto report = [&](double f, const std::string& msg) {

@@ -58,8 +58,8 @@ class TstLaunchOptions : public QObject {
     QTest::addColumn<QStringList>("expected");  // every one of these in the message
     QTest::newRow("n text") << QStringList{"--n", "abc"} << QStringList{"--n", "'abc'", "whole number", "50 to 200000"};
     QTest::newRow("n not whole") << QStringList{"--n", "1e3"} << QStringList{"--n", "'1e3'", "whole number"};
-    QTest::newRow("n too few to pack") << QStringList{"--n", "10"} << QStringList{"--n", "10", "allowed: 50 to 200000"};
-    QTest::newRow("n too many") << QStringList{"--n", "300000"} << QStringList{"300000", "allowed: 50 to 200000"};
+    QTest::newRow("n too few to pack") << QStringList{"--n", "10"} << QStringList{"(--n) = 10", "50 to 200000"};
+    QTest::newRow("n too many") << QStringList{"--n", "300000"} << QStringList{"(--n) = 300000", "50 to 200000"};
     QTest::newRow("seed negative") << QStringList{"--seed", "-1"} << QStringList{"--seed", "'-1'", "from 0"};
     QTest::newRow("speedup text") << QStringList{"--speedup", "fast"} << QStringList{"--speedup", "'fast'", "number"};
     QTest::newRow("speedup range") << QStringList{"--speedup", "0"} << QStringList{"speed-up", "allowed"};

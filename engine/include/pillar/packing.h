@@ -33,6 +33,8 @@ struct Packing {
 // The generator's range of N (a World also runs a given packing of fewer grains).
 inline constexpr int kPackingMinGrains = 50;
 inline constexpr int kPackingMaxGrains = 200000;
+// Throws ParamError naming N (--n) and this range when a new packing of `n` grains cannot be made.
+void check_packing_size(int n);
 
 struct PackingOptions {
   int n = 1000;

@@ -40,8 +40,11 @@ struct ExportMovie {
   int width = 1280, height = 720, fps = 25;
 };
 struct ComputeCrossover {};  // the crossover cloud and fit from the timeline
+// Undo of the last restart (SetParams, Reset) or open: back to the run it replaced, paused where
+// it was; again, forward to the newer one (redo).
+struct SwapRuns {};
 using Command = std::variant<SetParams, Reset, StepOnce, SetField, SetInspector, ShowFrame, SaveRun, OpenTrajectory,
-                             ExportMovie, ComputeCrossover>;
+                             ExportMovie, ComputeCrossover, SwapRuns>;
 
 class CommandQueue {
  public:

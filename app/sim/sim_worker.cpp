@@ -85,15 +85,20 @@ void SimWorker::start_run(const pillar::Params& p) {
   pillar::validate(p);  // throws ParamError with the reason
   const bool repack = !world_ || p.n_grains != packing_.n || p.seed != packing_.seed ||
                       p.diameter_small_m / p.diameter_large_m != params_.diameter_small_m / params_.diameter_large_m;
+  pillar::Packing packing;
   if (repack) {
     const pillar::PackingOptions opt = pillar::packing_options_for(p);
     emit packing_progress(0.0, "generating the packing");
-    packing_ = pillar::generate_packing(opt, p.diameter_large_m, [this](double f, const std::string& s) {
+    packing = pillar::generate_packing(opt, p.diameter_large_m, [this](double f, const std::string& s) {
       emit packing_progress(f, QString::fromStdString(s));
       if (stop_) throw pillar::ParamError("cancelled");
     });
     emit packing_progress(1.0, "packing ready");
+  } else {
+    packing = packing_;
   }
+  keep_as_previous();  // nothing can fail from here on
+  packing_ = std::move(packing);
   world_ = std::make_unique<pillar::World>(p, packing_);
   world_->set_threads(engine_threads());
   {
@@ -177,7 +182,9 @@ void SimWorker::open(const std::string& path) {
   const size_t stride = std::max<size_t>(1, (steps.size() + budget - 1) / budget);
   std::vector<pillar::WorldState> frames;
   for (size_t k = 0; k < steps.size(); k += stride) frames.push_back(in.state(std::int64_t(k)));
-  world_ = std::make_unique<pillar::World>(frames.back());
+  auto world = std::make_unique<pillar::World>(frames.back());
+  keep_as_previous();  // the file is read: the live run can go to the undo slot
+  world_ = std::move(world);
   world_->set_threads(engine_threads());
   packing_ = pillar::packing_from_state(frames.front());  // Reset restarts from the first frame
   {
@@ -207,6 +214,74 @@ void SimWorker::open(const std::string& path) {
   emit_timeline();
   emit shown_frame_changed(shown_);
   emit message("opened '" + QString::fromStdString(path) + "': " + QString::number(timeline_.size()) + " frames");
+}
+
+void SimWorker::swap_runs(RunRecord& other) {
+  using std::swap;
+  swap(world_, other.world);
+  swap(packing_, other.packing);
+  {
+    std::lock_guard<std::mutex> lock(params_mutex_);
+    swap(params_, other.params);
+  }
+  swap(ring_x_, other.ring_x);
+  swap(ring_y_, other.ring_y);
+  swap(ring_step_, other.ring_step);
+  swap(ring_bar_force_, other.ring_bar_force);
+  swap(interval_steps_, other.interval_steps);
+  swap(sample_step_, other.sample_step);
+  swap(sample_asleep_sum_, other.sample_asleep_sum);
+  swap(timeline_, other.timeline);
+  swap(timeline_spacing_, other.timeline_spacing);
+  swap(timeline_cap_, other.timeline_cap);
+  swap(shown_, other.shown);
+  swap(playback_, other.playback);
+}
+
+void SimWorker::keep_as_previous() {
+  if (!world_) return;
+  if (!pending_.isEmpty()) {  // the old run's last samples belong to its curves
+    emit samples_ready(pending_);
+    pending_.clear();
+  }
+  RunRecord fresh;
+  swap_runs(fresh);  // the current members are a new, empty run now
+  other_run_ = std::move(fresh);
+  other_is_newer_ = false;
+  emit_undo_state();
+}
+
+void SimWorker::apply_swap_runs() {
+  if (!other_run_) {
+    emit message("nothing to undo: no restart or opened file has replaced this run");
+    return;
+  }
+  if (!pending_.isEmpty()) {
+    emit samples_ready(pending_);
+    pending_.clear();
+  }
+  playing_ = false;
+  swap_runs(*other_run_);
+  other_is_newer_ = !other_is_newer_;
+  emit run_swapped(world_->width0_m() / params_.diameter_large_m, world_->height0_m() / params_.diameter_large_m);
+  emit_timeline();
+  emit shown_frame_changed(shown_);
+  emit_undo_state();
+  emit message(QString("%1 run: N = %2 at step %3, paused").arg(other_is_newer_ ? "back to the previous" : "forward to the newer")
+                   .arg(world_->size()).arg(world_->step_count()));
+}
+
+void SimWorker::emit_undo_state() {
+  if (!other_run_) {
+    emit undo_changed(QString());
+    return;
+  }
+  const pillar::World& w = *other_run_->world;
+  const QString run = QString("%1N = %2 at strain %3")
+                          .arg(other_run_->playback ? "the opened trajectory, " : "")
+                          .arg(w.size())
+                          .arg(w.observe().strain, 0, 'f', 4);
+  emit undo_changed(other_is_newer_ ? "Redo restart (forward to " + run + ")" : "Undo restart (back to " + run + ")");
 }
 
 void SimWorker::export_movie(const ExportMovie& m) {
@@ -308,6 +383,11 @@ void SimWorker::apply(Command& c) {
     }
     if (auto* open_cmd = std::get_if<OpenTrajectory>(&c)) {
       open(open_cmd->path);
+      ++applied_;
+      return;
+    }
+    if (std::holds_alternative<SwapRuns>(c)) {
+      apply_swap_runs();
       ++applied_;
       return;
     }

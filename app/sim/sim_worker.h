@@ -7,6 +7,7 @@
 #include <QVector>
 #include <atomic>
 #include <memory>
+#include <optional>
 
 #include "commands.h"
 #include "pillar/packing.h"
@@ -57,6 +58,10 @@ class SimWorker : public QThread {
   void movie_progress(double fraction);
   void crossover_ready(sim::CrossoverResult result);
   void movie_done(QString path, QString error);        // error empty on success
+  void run_swapped(double width0_D, double height0_D);  // SwapRuns brought the other run back
+  // What SwapRuns would do now, e.g. "Undo restart: back to N = 1000 at strain 0.0240"; empty:
+  // nothing to undo.
+  void undo_changed(QString action_text);
 
  protected:
   void run() override;
@@ -74,6 +79,25 @@ class SimWorker : public QThread {
   void compute_crossover();
   void remember_positions();
   const std::vector<double>* positions_before() const;
+  // The members of one run, for undo: swap_runs() exchanges them with the current run's.
+  struct RunRecord {
+    std::unique_ptr<pillar::World> world;
+    pillar::Packing packing;
+    pillar::Params params;
+    std::vector<std::vector<double>> ring_x, ring_y;
+    std::vector<std::int64_t> ring_step;
+    std::vector<double> ring_bar_force;
+    std::int64_t interval_steps = 1, sample_step = 0, sample_asleep_sum = 0;
+    std::vector<pillar::WorldState> timeline;
+    std::int64_t timeline_spacing = 1;
+    size_t timeline_cap = 300;
+    int shown = -1;
+    bool playback = false;
+  };
+  void swap_runs(RunRecord& other);
+  void keep_as_previous();  // before a restart or open replaces the current run
+  void apply_swap_runs();
+  void emit_undo_state();
 
   std::atomic<bool> playing_{false}, stop_{false}, cancel_export_{false};
   std::atomic<std::uint64_t> applied_{0};
@@ -103,6 +127,10 @@ class SimWorker : public QThread {
   size_t timeline_cap_ = 300;
   int shown_ = -1;         // recorded frame on screen, -1: live
   bool playback_ = false;  // an opened trajectory: no stepping, play walks the timeline
+  // The run that the last restart or open replaced (or, after an undo, the newer one), with its
+  // timeline: up to the timeline's ~400 MB again.
+  std::optional<RunRecord> other_run_;
+  bool other_is_newer_ = false;
 };
 
 }  // namespace sim

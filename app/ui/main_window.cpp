@@ -83,9 +83,19 @@ MainWindow::MainWindow(const pillar::Params& initial, QWidget* parent) : QMainWi
   // Engine -> GUI: queued signals (the worker lives on its own thread).
   connect(worker_, &sim::SimWorker::samples_ready, plots_, &PlotPanel::add);
   connect(worker_, &sim::SimWorker::run_reset, this, [this](double, double) {
-    plots_->clear();
+    plots_->keep_as_previous();
     parameters_->show_params(worker_->params());
     viewport_->fit_view();
+  });
+  connect(worker_, &sim::SimWorker::run_swapped, this, [this](double, double) {
+    play_->setChecked(false);  // the worker paused: the run is back where it was left
+    plots_->swap_with_previous();
+    parameters_->show_params(worker_->params());
+    viewport_->fit_view();
+  });
+  connect(worker_, &sim::SimWorker::undo_changed, this, [this](const QString& text) {
+    undo_->setEnabled(!text.isEmpty());
+    undo_->setText(text.isEmpty() ? "Undo restart" : text);
   });
   connect(worker_, &sim::SimWorker::packing_progress, this, [this](double f, const QString& s) {
     progress_->setVisible(f < 1.0);
@@ -280,6 +290,11 @@ void MainWindow::build_menus() {
   });
   file->addSeparator();
   file->addAction("Quit", QKeySequence::Quit, this, &QWidget::close);
+  QMenu* edit = menuBar()->addMenu("&Edit");
+  // A restart (Apply, Reset, a preset) or an opened file keeps the run it replaced, timeline and
+  // curves too; this brings it back, and again forward.
+  undo_ = edit->addAction("Undo restart", QKeySequence::Undo, this, [this] { worker_->post(sim::SwapRuns{}); });
+  undo_->setEnabled(false);
   QMenu* sim_menu = menuBar()->addMenu("&Simulation");
   sim_menu->addAction(play_);
   sim_menu->addAction("Step 100", this, &MainWindow::step_once);
@@ -311,7 +326,7 @@ void MainWindow::build_menus() {
   help->addAction("About PillarLab", this, [this] {
     QMessageBox::about(this, "PillarLab",
                        "PillarLab: quasistatic compression of a 2D granular pillar (Li et al., PRE 91, 062212, 2015).\n"
-                       "Space plays/pauses, S steps, Ctrl+R resets, F fits; wheel zooms, right-drag pans, "
+                       "Space plays/pauses, S steps, Ctrl+R resets (Ctrl+Z brings the run back), F fits; wheel zooms, right-drag pans, "
                        "double-click inspects a grain.");
   });
 }

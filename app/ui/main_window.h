@@ -34,6 +34,7 @@ class MainWindow : public QMainWindow {
   void show_panel(const QString& name);  // "plots", "parameters" or "inspector"
   PlotPanel& plots() { return *plots_; }
   ParameterPanel& parameters() { return *parameters_; }
+  QAction& undo_action() { return *undo_; }  // Edit > Undo restart (Ctrl+Z)
   void set_field(render::Field f);
   bool export_view(const QString& path, int width, int height);  // PNG with colour and scale bar
   int timeline_frames() const { return int(timeline_strains_.size()); }
@@ -57,7 +58,7 @@ class MainWindow : public QMainWindow {
   InspectorPanel* inspector_;
   QDockWidget* panels_dock_;
   QTabWidget* panels_tabs_;
-  QAction *play_, *presentation_;
+  QAction *play_, *presentation_, *undo_;
   QComboBox *field_box_, *colormap_box_;
   QCheckBox *log_box_, *chains_box_, *fixed_box_;
   QLineEdit *range_lo_, *range_hi_;

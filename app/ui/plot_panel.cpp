@@ -70,10 +70,42 @@ PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent) {
   asleep_graph_->setPen(QPen(QColor(86, 180, 233), 1.5));
 }
 
-void PlotPanel::clear() {
-  for (QCPGraph* g : {stress_graph_, current_, force_graph_, kappa_graph_, asleep_graph_}) g->data()->clear();
+QList<QCPGraph*> PlotPanel::curves() const { return {stress_graph_, current_, force_graph_, kappa_graph_, asleep_graph_}; }
+
+void PlotPanel::keep_as_previous() {
+  previous_.clear();
+  for (QCPGraph* g : curves()) {
+    previous_.push_back(g->data());
+    g->setData(QSharedPointer<QCPGraphDataContainer>::create());
+  }
+  previous_count_ = count_;
   count_ = 0;
+  clear_crossover();
   for (QCustomPlot* p : {stress_, force_, kappa_, asleep_}) p->replot();
+}
+
+void PlotPanel::swap_with_previous() {
+  if (previous_.size() != curves().size()) {  // nothing kept (the first run): start empty
+    keep_as_previous();
+    return;
+  }
+  const QList<QCPGraph*> graphs = curves();
+  for (int k = 0; k < graphs.size(); ++k) {
+    QSharedPointer<QCPGraphDataContainer> shown = graphs[k]->data();
+    graphs[k]->setData(previous_[k]);
+    previous_[k] = shown;
+  }
+  std::swap(count_, previous_count_);
+  clear_crossover();
+  for (QCustomPlot* p : {stress_, force_, kappa_, asleep_}) p->rescaleAxes();
+  asleep_->yAxis->setRange(0, 1);
+  for (QCustomPlot* p : {stress_, force_, kappa_, asleep_}) p->replot();
+}
+
+void PlotPanel::clear_crossover() {
+  crossover_->clearGraphs();
+  crossover_->clearItems();
+  crossover_->replot();
 }
 
 void PlotPanel::add(const QVector<sim::Sample>& samples) {

@@ -6,8 +6,14 @@
 
 #include "sim_worker.h"
 
+#include <QList>
+#include <QSharedPointer>
+
 class QCustomPlot;
 class QCPGraph;
+class QCPGraphData;
+template <class T> class QCPDataContainer;
+using QCPGraphDataContainer = QCPDataContainer<QCPGraphData>;
 
 namespace ui {
 
@@ -15,7 +21,10 @@ class PlotPanel : public QWidget {
   Q_OBJECT
  public:
   explicit PlotPanel(QWidget* parent = nullptr);
-  void clear();
+  // A restart replaced the run: its curves are kept aside (for undo) and the plots start empty.
+  void keep_as_previous();
+  // Undo or redo of a restart: the curves kept aside and the shown ones change places.
+  void swap_with_previous();
   void add(const QVector<sim::Sample>& samples);
   void show_crossover(const sim::CrossoverResult& r);
   int sample_count() const { return count_; }
@@ -29,7 +38,10 @@ class PlotPanel : public QWidget {
  private:
   QCustomPlot *stress_, *force_, *kappa_, *asleep_, *crossover_;
   QCPGraph *stress_graph_, *current_, *force_graph_, *kappa_graph_, *asleep_graph_;
-  int count_ = 0;
+  void clear_crossover();  // its fit belongs to the run that was shown
+  QList<QCPGraph*> curves() const;
+  QList<QSharedPointer<QCPGraphDataContainer>> previous_;  // one per curve, in curves() order
+  int count_ = 0, previous_count_ = 0;
 };
 
 }  // namespace ui

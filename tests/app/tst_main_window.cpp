@@ -48,6 +48,34 @@ class TstMainWindow : public QObject {
     QVERIFY(text.contains("<svg") && text.size() > 2000);
   }
 
+  // Reset (or Apply, or a preset) is undoable: Edit > Undo restart brings the run back with
+  // its curves; the new run's curves come back with Redo.
+  void resetIsUndoneWithItsCurves() {
+    pillar::Params p;
+    p.n_grains = 200;
+    p.bar_speedup = 100;
+    ui::MainWindow w(p);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(!w.undo_action().isEnabled());
+    w.toggle_play();
+    QVERIFY(QTest::qWaitFor([&] { return w.plots().sample_count() > 5; }, 90000));
+    w.toggle_play();
+    QTest::qWait(500);  // the last batch of samples arrives
+    const int before = w.plots().sample_count();
+    const std::int64_t step = w.viewport().current()->step;
+    w.reset_run();
+    QVERIFY(QTest::qWaitFor([&] { return w.undo_action().isEnabled() && w.viewport().current()->step == 0; }, 30000));
+    QCOMPARE(w.plots().sample_count(), 0);
+    QVERIFY2(w.undo_action().text().startsWith("Undo restart"), qPrintable(w.undo_action().text()));
+    w.undo_action().trigger();
+    QVERIFY(QTest::qWaitFor([&] { return w.viewport().current()->step == step; }, 30000));
+    QVERIFY(QTest::qWaitFor([&] { return w.plots().sample_count() == before; }, 5000));
+    QVERIFY(w.undo_action().text().startsWith("Redo restart"));
+    w.undo_action().trigger();
+    QVERIFY(QTest::qWaitFor([&] { return w.viewport().current()->step == 0 && w.plots().sample_count() == 0; }, 30000));
+  }
+
   void presetsAreOffered() {
     ui::MainWindow w(pillar::Params{});
     QMenu* presets = nullptr;

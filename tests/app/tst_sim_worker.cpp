@@ -168,6 +168,19 @@ class TstSimWorker : public QObject {
     w.post(sim::Reset{});
     w.post(sim::StepOnce{20});
     QVERIFY(wait_for([&] { return latest_step(w) == 20; }));
+    // Undo the reset: back to the opened file's playback, at the frame it showed.
+    const int shown_before = shown.last().at(0).toInt(), shown_signals = int(shown.size());
+    QSignalSpy swapped(&w, &sim::SimWorker::run_swapped);
+    w.post(sim::SwapRuns{});
+    QVERIFY(wait_for([&] { return swapped.size() == 1 && int(shown.size()) > shown_signals; }));
+    QCOMPARE(shown.last().at(0).toInt(), shown_before);
+    QVERIFY(shown_before >= 2);
+    const QVector<double> opened = timeline.last().at(0).value<QVector<double>>();  // sent by the swap
+    QVERIFY(shown_before < opened.size());
+    QVERIFY(wait_for([&] {  // the recorded frame on screen again, not the live run's step 20
+      latest_step(w);
+      return std::abs(w.snapshots().front().strain - opened[shown_before]) < 1e-9 && w.snapshots().front().step != 20;
+    }));
   }
 
   void openingAForeignFileKeepsTheRun() {
@@ -184,6 +197,58 @@ class TstSimWorker : public QObject {
     }));
     w.post(sim::StepOnce{10});
     QVERIFY(wait_for([&] { return latest_step(w) >= 10; }));  // the run goes on
+  }
+
+  // A restart keeps the run it replaced: SwapRuns brings it back paused where it was, and it
+  // goes on exactly as if it had never been replaced; again, forward to the newer run (redo).
+  void undoBringsBackTheRunARestartReplaced() {
+    sim::SimWorker w;
+    QSignalSpy undo(&w, &sim::SimWorker::undo_changed);
+    QSignalSpy messages(&w, &sim::SimWorker::message);
+    w.start();
+    w.post(sim::SetParams{small()});
+    w.post(sim::SwapRuns{});  // nothing replaced yet: refused, the run stays
+    w.post(sim::StepOnce{300});
+    QVERIFY(wait_for([&] { return latest_step(w) == 300; }));
+    QVERIFY(undo.isEmpty());
+    QVERIFY(wait_for([&] {
+      for (const auto& m : messages)
+        if (m.at(0).toString().contains("nothing to undo")) return true;
+      return false;
+    }));
+    pillar::Params changed = small();
+    changed.mu_grain = 0.05;
+    w.post(sim::SetParams{changed});
+    QVERIFY(wait_for([&] { return w.commands_applied() == 4 && latest_step(w) == 0; }));
+    QCOMPARE(w.params().mu_grain, 0.05);
+    QVERIFY(wait_for([&] { return !undo.isEmpty(); }));
+    QVERIFY2(undo.last().at(0).toString().startsWith("Undo restart (back to N = 200 at strain"),
+             qPrintable(undo.last().at(0).toString()));
+    w.set_playing(true);
+    w.post(sim::SwapRuns{});
+    QVERIFY(wait_for([&] { return w.commands_applied() == 5 && latest_step(w) == 300; }));
+    QVERIFY(!w.playing());  // paused where it was left
+    QCOMPARE(w.params().mu_grain, small().mu_grain);
+    QVERIFY(undo.last().at(0).toString().startsWith("Redo restart (forward to N = 200"));
+    w.post(sim::StepOnce{200});
+    QVERIFY(wait_for([&] { return latest_step(w) == 500; }));
+    const sim::Snapshot restored = w.snapshots().front();
+    // The same 500 steps without the detour.
+    sim::SimWorker straight;
+    straight.start();
+    straight.post(sim::SetParams{small()});
+    straight.post(sim::StepOnce{300});
+    straight.post(sim::StepOnce{200});
+    QVERIFY(wait_for([&] { return latest_step(straight) == 500; }));
+    const sim::Snapshot& direct = straight.snapshots().front();
+    QCOMPARE(restored.strain, direct.strain);
+    QCOMPARE(restored.stress_mgmu_per_D, direct.stress_mgmu_per_D);
+    QVERIFY(restored.scene.xy == direct.scene.xy);
+    // Redo: forward to the newer run, at its step 0 with its own parameters.
+    w.post(sim::SwapRuns{});
+    QVERIFY(wait_for([&] { return w.commands_applied() == 7 && latest_step(w) == 0; }));
+    QCOMPARE(w.params().mu_grain, 0.05);
+    QVERIFY(undo.last().at(0).toString().startsWith("Undo restart (back to N = 200"));
   }
 
   void thousandRapidCommandsNoDeadlock() {

@@ -94,6 +94,7 @@ int main(int argc, char** argv) {
   if (!o.screenshot_file.isEmpty()) {
     const QString file = o.screenshot_file;
     const long steps = o.screenshot_after_steps;
+    window.set_prompt_on_close(false);  // it quits by itself once the picture is taken
     if (!o.play) window.toggle_play();
     auto* poll = new QTimer(&window);
     QObject::connect(poll, &QTimer::timeout, &window, [&window, file, steps, poll] {

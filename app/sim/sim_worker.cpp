@@ -135,6 +135,7 @@ void SimWorker::start_run(const pillar::Params& p) {
 
 void SimWorker::record_frame() {
   timeline_.push_back(world_->state());
+  if (timeline_.size() > 1) emit unsaved_frames_changed(++unsaved_frames_);  // the first is the packing
   if (timeline_.size() > timeline_cap_) {  // keep frames at multiples of twice the spacing
     std::vector<pillar::WorldState> kept;
     for (size_t k = 0; k < timeline_.size(); k += 2) kept.push_back(std::move(timeline_[k]));
@@ -167,6 +168,8 @@ void SimWorker::save(const std::string& path) {
       out.write_sample(w.observe());
       out.write_frame(st);
     }
+    unsaved_frames_ = 0;
+    emit unsaved_frames_changed(0);  // before saved(): a close waiting for the save finds nothing unsaved
     emit saved(QString::fromStdString(path), "");
   } catch (const std::exception& e) {
     emit saved(QString::fromStdString(path), e.what());
@@ -236,6 +239,8 @@ void SimWorker::swap_runs(RunRecord& other) {
   swap(timeline_cap_, other.timeline_cap);
   swap(shown_, other.shown);
   swap(playback_, other.playback);
+  swap(unsaved_frames_, other.unsaved_frames);
+  emit unsaved_frames_changed(unsaved_frames_);
 }
 
 void SimWorker::keep_as_previous() {

@@ -62,6 +62,9 @@ class SimWorker : public QThread {
   // What SwapRuns would do now, e.g. "Undo restart: back to N = 1000 at strain 0.0240"; empty:
   // nothing to undo.
   void undo_changed(QString action_text);
+  // Frames the current run recorded after its first that no save has written (0 for a file
+  // opened for playback): what quitting now would lose.
+  void unsaved_frames_changed(int frames);
 
  protected:
   void run() override;
@@ -93,6 +96,7 @@ class SimWorker : public QThread {
     size_t timeline_cap = 300;
     int shown = -1;
     bool playback = false;
+    int unsaved_frames = 0;
   };
   void swap_runs(RunRecord& other);
   void keep_as_previous();  // before a restart or open replaces the current run
@@ -127,6 +131,7 @@ class SimWorker : public QThread {
   size_t timeline_cap_ = 300;
   int shown_ = -1;         // recorded frame on screen, -1: live
   bool playback_ = false;  // an opened trajectory: no stepping, play walks the timeline
+  int unsaved_frames_ = 0;  // see unsaved_frames_changed()
   // The run that the last restart or open replaced (or, after an undo, the newer one), with its
   // timeline: up to the timeline's ~400 MB again.
   std::optional<RunRecord> other_run_;

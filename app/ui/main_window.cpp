@@ -12,6 +12,7 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QMenuBar>
+#include <QCloseEvent>
 #include <QMessageBox>
 #include <QProgressBar>
 #include <QProgressDialog>
@@ -23,6 +24,7 @@
 #include <QTimer>
 #include <QToolBar>
 #include <cmath>
+#include <utility>
 
 #include "inspector_panel.h"
 #include "pillar/errors.h"
@@ -149,9 +151,12 @@ MainWindow::MainWindow(const pillar::Params& initial, QWidget* parent) : QMainWi
   });
   connect(plots_, &PlotPanel::crossover_requested, this, [this] { worker_->post(sim::ComputeCrossover{}); });
   connect(worker_, &sim::SimWorker::crossover_ready, plots_, &PlotPanel::show_crossover);
+  connect(worker_, &sim::SimWorker::unsaved_frames_changed, this, [this](int n) { unsaved_frames_ = n; });
   connect(worker_, &sim::SimWorker::saved, this, [this](const QString& path, const QString& error) {
+    const bool closing = std::exchange(close_after_save_, false);
     if (error.isEmpty()) statusBar()->showMessage("saved the run to " + path, 10000);
     else QMessageBox::warning(this, "Save run", "Could not save " + path + ":\n" + error);
+    if (closing && error.isEmpty()) close();
   });
   connect(viewport_, &ViewportWidget::grain_selected, this, [this, tabs](int i) {
     worker_->post(sim::SetInspector{i});
@@ -364,6 +369,30 @@ void MainWindow::send_field() {
 void MainWindow::toggle_play() { play_->toggle(); }
 void MainWindow::step_once() { worker_->post(sim::StepOnce{100}); }
 void MainWindow::reset_run() { worker_->post(sim::Reset{}); }
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (!prompt_on_close_ || unsaved_frames_ == 0 || close_after_save_) {
+    event->setAccepted(!close_after_save_);  // while a save for closing runs, wait for it
+    return;
+  }
+  play_->setChecked(false);  // no new frames while the user decides
+  QMessageBox box(QMessageBox::Question, "Quit PillarLab",
+                  QString("The run has %1 recorded frame%2 that no save has written.").arg(unsaved_frames_).arg(unsaved_frames_ == 1 ? "" : "s"),
+                  QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, this);
+  box.setInformativeText("Save the run as a trajectory (it opens again in PillarLab, and pillarlab-cli resume continues it)?");
+  box.setDefaultButton(QMessageBox::Save);
+  const int answer = box.exec();
+  if (answer == QMessageBox::Discard) {
+    event->accept();
+    return;
+  }
+  event->ignore();
+  if (answer != QMessageBox::Save) return;
+  const QString path = QFileDialog::getSaveFileName(this, "Save run", "run.h5", "PillarLab trajectory (*.h5)");
+  if (path.isEmpty()) return;
+  close_after_save_ = true;  // the window closes when the engine reports the save
+  worker_->post(sim::SaveRun{path.toStdString()});
+}
 
 bool MainWindow::export_view(const QString& path, int width, int height) {
   // Rendered afresh at the asked size (not an enlarged screen grab), colour and scale bar burned in.

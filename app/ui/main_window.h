@@ -7,6 +7,7 @@
 #include "viewport_widget.h"
 
 class QAction;
+class QCloseEvent;
 class QComboBox;
 class QCheckBox;
 class QLineEdit;
@@ -39,11 +40,18 @@ class MainWindow : public QMainWindow {
   bool export_view(const QString& path, int width, int height);  // PNG with colour and scale bar
   int timeline_frames() const { return int(timeline_strains_.size()); }
   void show_frame(int index);  // -1: live
+  // Closing with unsaved recorded frames asks to save them first (on by default; off for
+  // --screenshot, which quits by itself).
+  void set_prompt_on_close(bool on) { prompt_on_close_ = on; }
+  int unsaved_frames() const { return unsaved_frames_; }
 
  public slots:
   void toggle_play();
   void step_once();
   void reset_run();
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
 
  private:
   void send_field();
@@ -69,6 +77,8 @@ class MainWindow : public QMainWindow {
   QPushButton* live_;
   QVector<double> timeline_strains_;
   bool repaint_pending_ = false;
+  int unsaved_frames_ = 0;
+  bool prompt_on_close_ = true, close_after_save_ = false;
 };
 
 }  // namespace ui

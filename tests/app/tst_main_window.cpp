@@ -1,13 +1,46 @@
 // The real window under Xvfb (QOpenGLWidget needs a display: design.md): it runs a few hundred
 // steps and draws them; the screenshot is not blank; a bad parameter is refused in the panel.
+#include <QFileDialog>
+#include <QLineEdit>
 #include <QMenuBar>
+#include <QMessageBox>
+#include <QPushButton>
 #include <QSurfaceFormat>
 #include <QtTest>
 #include <set>
 
 #include "main_window.h"
 #include "parameter_panel.h"
+#include "pillar/trajectory.h"
 #include "plot_panel.h"
+
+namespace {
+pillar::Params small_run() {
+  pillar::Params p;
+  p.n_grains = 200;
+  p.bar_speedup = 100;
+  return p;
+}
+// Calls `act` on the next modal dialog of type T once it is shown and its own event loop runs
+// (seen on two polls in a row: accepting it between show() and exec() would be lost).
+template <class T>
+void when_shown(std::function<void(T*)> act) {
+  auto* poll = new QTimer;
+  auto seen = std::make_shared<int>(0);
+  QObject::connect(poll, &QTimer::timeout, [poll, act, seen] {
+    auto* dialog = qobject_cast<T*>(QApplication::activeModalWidget());
+    if (!dialog || !dialog->isVisible()) {
+      *seen = 0;
+      return;
+    }
+    if (++*seen < 2) return;
+    poll->stop();
+    poll->deleteLater();
+    act(dialog);
+  });
+  poll->start(50);
+}
+}  // namespace
 
 class TstMainWindow : public QObject {
   Q_OBJECT
@@ -74,6 +107,57 @@ class TstMainWindow : public QObject {
     QVERIFY(w.undo_action().text().startsWith("Redo restart"));
     w.undo_action().trigger();
     QVERIFY(QTest::qWaitFor([&] { return w.viewport().current()->step == 0 && w.plots().sample_count() == 0; }, 30000));
+  }
+
+  // Closing a run with unsaved frames asks first: Cancel keeps the window, Save writes the
+  // trajectory (through the file dialog) and then closes, Discard closes.
+  void closingAsksToSaveUnsavedFrames() {
+    const QString path = QDir::tempPath() + "/pillarlab_close_save_test.h5";
+    QFile::remove(path);
+    {
+      ui::MainWindow w(small_run());
+      w.show();
+      QVERIFY(QTest::qWaitForWindowExposed(&w));
+      QVERIFY(w.close());  // nothing recorded after the packing: no question
+    }
+    ui::MainWindow w(small_run());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.toggle_play();
+    QVERIFY(QTest::qWaitFor([&] { return w.unsaved_frames() >= 3; }, 90000));
+    QString text;
+    when_shown<QMessageBox>([&](QMessageBox* box) {
+      text = box->text();
+      box->button(QMessageBox::Cancel)->click();
+    });
+    QVERIFY(!w.close());
+    QVERIFY2(text.contains("no save has written"), qPrintable(text));
+    QVERIFY(w.isVisible() && !w.worker().playing());  // paused while asked, and still there
+    const int frames = w.unsaved_frames();
+    when_shown<QMessageBox>([](QMessageBox* box) {
+      box->button(QMessageBox::Save)->click();
+      when_shown<QFileDialog>([](QFileDialog* dialog) {  // then the file dialog, as a user types
+        auto* name = dialog->findChild<QLineEdit*>("fileNameEdit");
+        QVERIFY(name);
+        name->setText(QDir::tempPath() + "/pillarlab_close_save_test.h5");
+        QTest::keyClick(name, Qt::Key_Return);
+      });
+    });
+    QVERIFY(!w.close());  // not yet: the engine saves first
+    QVERIFY(QTest::qWaitFor([&] { return !w.isVisible(); }, 30000));
+    pillar::TrajectoryReader saved(path.toStdString());
+    QCOMPARE(int(saved.frame_count()), frames + 1);  // with the packing's frame
+    QCOMPARE(w.unsaved_frames(), 0);
+  }
+
+  void discardClosesAtOnce() {
+    ui::MainWindow w(small_run());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.toggle_play();
+    QVERIFY(QTest::qWaitFor([&] { return w.unsaved_frames() >= 1; }, 90000));
+    when_shown<QMessageBox>([](QMessageBox* box) { box->button(QMessageBox::Discard)->click(); });
+    QVERIFY(w.close());
   }
 
   void presetsAreOffered() {

@@ -245,10 +245,7 @@ void SimWorker::swap_runs(RunRecord& other) {
 
 void SimWorker::keep_as_previous() {
   if (!world_) return;
-  if (!pending_.isEmpty()) {  // the old run's last samples belong to its curves
-    emit samples_ready(pending_);
-    pending_.clear();
-  }
+  flush_samples();  // the old run's last samples belong to its curves
   RunRecord fresh;
   swap_runs(fresh);  // the current members are a new, empty run now
   other_run_ = std::move(fresh);
@@ -256,15 +253,18 @@ void SimWorker::keep_as_previous() {
   emit_undo_state();
 }
 
+void SimWorker::flush_samples() {
+  if (pending_.isEmpty()) return;
+  emit samples_ready(pending_);
+  pending_.clear();
+}
+
 void SimWorker::apply_swap_runs() {
   if (!other_run_) {
     emit message("nothing to undo: no restart or opened file has replaced this run");
     return;
   }
-  if (!pending_.isEmpty()) {
-    emit samples_ready(pending_);
-    pending_.clear();
-  }
+  flush_samples();
   playing_ = false;
   swap_runs(*other_run_);
   other_is_newer_ = !other_is_newer_;
@@ -598,8 +598,7 @@ void SimWorker::run() {
       dirty = playing_;
     }
     if (!pending_.isEmpty() && now - last_samples > std::chrono::milliseconds(100)) {
-      emit samples_ready(pending_);
-      pending_.clear();
+      flush_samples();
       last_samples = now;
     }
   }

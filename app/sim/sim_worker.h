@@ -59,7 +59,7 @@ class SimWorker : public QThread {
   void crossover_ready(sim::CrossoverResult result);
   void movie_done(QString path, QString error);        // error empty on success
   void run_swapped(double width0_D, double height0_D);  // SwapRuns brought the other run back
-  // What SwapRuns would do now, e.g. "Undo restart: back to N = 1000 at strain 0.0240"; empty:
+  // What SwapRuns would do now, e.g. "Undo restart (back to N = 1000 at strain 0.0240)"; empty:
   // nothing to undo.
   void undo_changed(QString action_text);
   // Frames the current run recorded after its first that no save has written (0 for a file
@@ -100,6 +100,7 @@ class SimWorker : public QThread {
   };
   void swap_runs(RunRecord& other);
   void keep_as_previous();  // before a restart or open replaces the current run
+  void flush_samples();     // the current run's pending samples to its curves, now
   void apply_swap_runs();
   void emit_undo_state();
 

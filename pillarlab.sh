@@ -49,7 +49,7 @@ case "${1:-}" in
     # then a movie of it coloured by speed, rendered with the app's renderer through OSMesa.
     mkdir -p runs
     ./build/app/pillarlab-cli run --n 1000 --seed 1 --strain 0.05 --every 0.0005 \
-      --speedup 100 --out runs/pillar_n1000.h5
+      --speedup 100 --overwrite --out runs/pillar_n1000.h5
     exec ./build/app/pillarlab-cli render runs/pillar_n1000.h5 --field v \
       --movie runs/pillar_n1000.mp4
     ;;

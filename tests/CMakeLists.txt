@@ -89,7 +89,7 @@ endif()
 
 # `pillarlab --headless ...` is pillarlab-cli, with no display at all.
 add_test(NAME headless_alias COMMAND env -u DISPLAY -u WAYLAND_DISPLAY $<TARGET_FILE:pillarlab>
-  --headless pack --n 100 --seed 1 --out ${CMAKE_CURRENT_BINARY_DIR}/headless_alias_pack.h5 --quiet)
+  --headless pack --n 100 --seed 1 --out ${CMAKE_CURRENT_BINARY_DIR}/headless_alias_pack.h5 --overwrite --quiet)
 set_tests_properties(headless_alias PROPERTIES LABELS fast TIMEOUT 120)
 # Without any display the app says so and what to run instead, and --help still works.
 add_test(NAME gui_without_display COMMAND env -u DISPLAY -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM $<TARGET_FILE:pillarlab>)

@@ -25,6 +25,13 @@ namespace cli {
 
 namespace {
 
+// A trajectory, its table or a packing may have cost hours: an existing one is replaced only
+// when asked (--overwrite). `instead` says what else the user can do.
+void keep_existing(const std::string& path, const Args& args, const std::string& instead) {
+  if (args.flag("overwrite") || !std::filesystem::exists(path)) return;
+  throw UsageError("'" + path + "' exists; pass --overwrite to replace it" + instead);
+}
+
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void on_signal(int) { g_stop = 1; }
 
@@ -145,8 +152,9 @@ const char* kRunHelp = R"(usage: pillarlab-cli run [options]
 Generates (or loads) a jammed pillar and compresses it with the top bar, writing an HDF5
 trajectory (H5MD layout) and a stress-strain table (CSV).
 
-  --out <file.h5>         trajectory to write (default run.h5; overwritten)
+  --out <file.h5>         trajectory to write (default run.h5)
   --csv <file.csv>        stress-strain table (default: the trajectory's name with .csv)
+  --overwrite             replace an existing trajectory or table (refused otherwise)
   --packing <file.h5>     start from this packing (from 'pillarlab-cli pack', or a trajectory's
                           first frame) instead of generating one from N and the seed
   --preset <file>         start from a preset (resources/presets/); other options override it
@@ -175,7 +183,7 @@ restored, appending to the same file and rewriting its stress-strain table. The 
 same, bit for bit, as a run that was never interrupted.
 )";
 
-const char* kPackHelp = R"(usage: pillarlab-cli pack --n <N> --seed <s> --out <packing.h5> [--threads <t>] [--certify] [--quiet]
+const char* kPackHelp = R"(usage: pillarlab-cli pack --n <N> --seed <s> --out <packing.h5> [--threads <t>] [--certify] [--overwrite] [--quiet]
 
 Generates the jammed packing of N grains (O'Hern protocol, model.md section 2) and saves the
 pillar, to start several runs from one packing with 'run --packing'.
@@ -184,13 +192,13 @@ The search decides jammed or not on states minimised to a relative energy change
 packing itself is minimised to the study's 1e-12. --certify also minimises the last jammed
 state (1e-5 smaller in box size) to 1e-12 and checks that it stays jammed. That never changes
 the packing when it passes, and costs the slowest minimisation of all (at N = 16000, 110 s on
-top of 23 s).
+top of 23 s). An existing --out file is kept unless --overwrite is given.
 )";
 
 }  // namespace
 
 int run_command(const std::vector<std::string>& words) {
-  Args args(words, {"quiet", "help", "no-sleep"});
+  Args args(words, {"quiet", "help", "no-sleep", "overwrite"});
   if (args.flag("help")) {
     std::cout << kRunHelp << param_help();
     return 0;
@@ -213,6 +221,9 @@ int run_command(const std::vector<std::string>& words) {
   if (!(strain > 0 && strain < 0.9)) throw UsageError("--strain must lie in (0, 0.9)");
   if (!(every > 0 && every <= strain)) throw UsageError("--every must lie in (0, --strain]");
   if (per_frame < 1 || per_frame > 10000) throw UsageError("--samples-per-frame must lie in 1 .. 10000");
+  if (!args.has("packing")) pillar::validate(params);  // bad parameters first, and before minutes of packing work
+  keep_existing(out_path, args, ", choose another --out, or continue it: pillarlab-cli resume " + out_path + " --strain <e>");
+  keep_existing(csv_path, args, " or choose another --csv");
 
   pillar::Packing packing;
   if (auto file = args.get("packing")) {
@@ -224,7 +235,6 @@ int run_command(const std::vector<std::string>& words) {
     params.seed = packing.seed;
     pillar::validate(params);
   } else {
-    pillar::validate(params);  // before minutes of packing work
     packing = make_packing(params, quiet, thread_count(args, 1));
   }
   for (const std::string& w : pillar::warnings(params)) std::cerr << "warning: " << w << "\n";
@@ -299,7 +309,7 @@ int resume_command(const std::vector<std::string>& words) {
 }
 
 int pack_command(const std::vector<std::string>& words) {
-  Args args(words, {"quiet", "help", "certify"});
+  Args args(words, {"quiet", "help", "certify", "overwrite"});
   if (args.flag("help")) {
     std::cout << kPackHelp;
     return 0;
@@ -309,6 +319,7 @@ int pack_command(const std::vector<std::string>& words) {
   args.apply_params(params);
   pillar::validate(params);
   const std::string out = args.get("out").value_or("packing.h5");
+  keep_existing(out, args, " or choose another --out");
   pillar::write_packing(out, make_packing(params, args.flag("quiet"), thread_count(args, 1), args.flag("certify")));
   return 0;
 }

@@ -106,6 +106,39 @@ class TstCli : public QObject {
     QVERIFY2(r.err.contains(says), qPrintable(r.err));
   }
 
+  // A trajectory, its table or a packing that exists is kept unless --overwrite says otherwise.
+  void existingFilesAreKept() {
+    const auto write = [](const QString& file, const QByteArray& text) {
+      QFile f(file);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write(text);
+    };
+    const auto contents = [](const QString& file) {
+      QFile f(file);
+      return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
+    };
+    const QStringList run = QStringList(small_run) << "--strain" << "0.001" << "--packing" << path("pack.h5");
+    write(path("keep.h5"), "a day of work");
+    CliResult r = run_cli(QStringList(run) << "--out" << path("keep.h5"));
+    QCOMPARE(r.exit_code, 2);
+    QVERIFY2(r.err.contains("exists") && r.err.contains("--overwrite") && r.err.contains("resume"), qPrintable(r.err));
+    QCOMPARE(contents(path("keep.h5")), QByteArray("a day of work"));
+    write(path("keep.csv"), "a table");
+    r = run_cli(QStringList(run) << "--out" << path("new.h5") << "--csv" << path("keep.csv"));
+    QCOMPARE(r.exit_code, 2);
+    QVERIFY2(r.err.contains("--csv"), qPrintable(r.err));
+    QVERIFY(!QFile::exists(path("new.h5")));  // refused before anything was written
+    QCOMPARE(contents(path("keep.csv")), QByteArray("a table"));
+    r = run_cli({"pack", "--n", "200", "--seed", "1", "--out", path("keep.h5"), "--quiet"});
+    QCOMPARE(r.exit_code, 2);
+    QCOMPARE(contents(path("keep.h5")), QByteArray("a day of work"));
+    // Asked: replaced by a trajectory that opens, and its table.
+    r = run_cli(QStringList(run) << "--out" << path("keep.h5") << "--overwrite");
+    QVERIFY2(r.exit_code == 0, qPrintable(r.err));
+    QVERIFY(pillar::TrajectoryReader(path("keep.h5").toStdString()).frame_count() >= 1);
+    QVERIFY(contents(path("keep.csv")).startsWith("step,time_s,strain,"));
+  }
+
   void foreignPackingIsRefused() {
     std::ofstream(path("junk.h5").toStdString()) << "junk";
     CliResult r = run_cli({"run", "--packing", path("junk.h5"), "--out", path("x.h5")});

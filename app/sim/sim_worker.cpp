@@ -88,11 +88,19 @@ void SimWorker::start_run(const pillar::Params& p) {
   pillar::Packing packing;
   if (repack) {
     const pillar::PackingOptions opt = pillar::packing_options_for(p);
+    cancel_packing_ = false;
     emit packing_progress(0.0, "generating the packing");
-    packing = pillar::generate_packing(opt, p.diameter_large_m, [this](double f, const std::string& s) {
-      emit packing_progress(f, QString::fromStdString(s));
-      if (stop_) throw pillar::ParamError("cancelled");
-    });
+    try {
+      packing = pillar::generate_packing(opt, p.diameter_large_m, [this](double f, const std::string& s) {
+        emit packing_progress(f, QString::fromStdString(s));
+        if (stop_ || cancel_packing_)
+          throw pillar::ParamError(world_ ? "the new packing was cancelled; the run goes on as it was"
+                                          : "the packing was cancelled");
+      });
+    } catch (...) {
+      emit packing_progress(1.0, "no new packing");  // the progress bar goes, whatever stopped it
+      throw;
+    }
     emit packing_progress(1.0, "packing ready");
   } else {
     packing = packing_;

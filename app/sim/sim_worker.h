@@ -42,6 +42,8 @@ class SimWorker : public QThread {
   bool playing() const { return playing_; }
   void request_stop() { stop_ = true; }
   void cancel_export() { cancel_export_ = true; }
+  // Stops a new packing after its current minimisation; the run it would replace goes on.
+  void cancel_packing() { cancel_packing_ = true; }
   TripleBuffer<Snapshot>& snapshots() { return snapshots_; }
   std::uint64_t commands_applied() const { return applied_; }
   pillar::Params params() const;  // the parameters of the current run (copy, locked)
@@ -104,7 +106,7 @@ class SimWorker : public QThread {
   void apply_swap_runs();
   void emit_undo_state();
 
-  std::atomic<bool> playing_{false}, stop_{false}, cancel_export_{false};
+  std::atomic<bool> playing_{false}, stop_{false}, cancel_export_{false}, cancel_packing_{false};
   std::atomic<std::uint64_t> applied_{0};
   CommandQueue commands_;
   TripleBuffer<Snapshot> snapshots_;

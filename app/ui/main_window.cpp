@@ -79,6 +79,14 @@ MainWindow::MainWindow(const pillar::Params& initial, QWidget* parent) : QMainWi
   progress_->setVisible(false);
   statusBar()->addWidget(status_, 1);
   statusBar()->addPermanentWidget(progress_);
+  cancel_packing_ = new QPushButton("Cancel");
+  cancel_packing_->setToolTip("Stop the new packing (after its current minimisation); the run goes on as it was");
+  cancel_packing_->setVisible(false);
+  statusBar()->addPermanentWidget(cancel_packing_);
+  connect(cancel_packing_, &QPushButton::clicked, this, [this] {
+    worker_->cancel_packing();
+    status_->setText("packing: cancelling after the current minimisation...");
+  });
   build_toolbar();
   build_menus();
 
@@ -101,6 +109,7 @@ MainWindow::MainWindow(const pillar::Params& initial, QWidget* parent) : QMainWi
   });
   connect(worker_, &sim::SimWorker::packing_progress, this, [this](double f, const QString& s) {
     progress_->setVisible(f < 1.0);
+    cancel_packing_->setVisible(f < 1.0);
     progress_->setValue(int(100 * f));
     status_->setText("packing: " + s);
   });

@@ -75,6 +75,7 @@ class MainWindow : public QMainWindow {
   QSlider* timeline_;
   QLabel* timeline_label_;
   QPushButton* live_;
+  QPushButton* cancel_packing_;  // beside the packing's progress bar
   QVector<double> timeline_strains_;
   bool repaint_pending_ = false;
   int unsaved_frames_ = 0;

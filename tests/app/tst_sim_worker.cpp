@@ -251,6 +251,34 @@ class TstSimWorker : public QObject {
     QVERIFY(undo.last().at(0).toString().startsWith("Undo restart (back to N = 200"));
   }
 
+  // A new packing can be cancelled: the run it would have replaced goes on, and the progress
+  // bar is told that the packing is over.
+  void cancelledPackingKeepsTheRun() {
+    sim::SimWorker w;
+    QSignalSpy progress(&w, &sim::SimWorker::packing_progress);
+    QSignalSpy messages(&w, &sim::SimWorker::message);
+    w.start();
+    w.post(sim::SetParams{small()});
+    w.post(sim::StepOnce{40});
+    QVERIFY(wait_for([&] { return latest_step(w) == 40; }));
+    pillar::Params big = small();
+    big.n_grains = 8000;  // seconds of packing: time to cancel it
+    progress.clear();
+    w.post(sim::SetParams{big});
+    QVERIFY(wait_for([&] { return !progress.isEmpty(); }));
+    w.cancel_packing();
+    QVERIFY(wait_for([&] { return w.commands_applied() == 3; }));
+    QVERIFY(wait_for([&] {
+      for (const auto& m : messages)
+        if (m.at(0).toString().contains("the new packing was cancelled; the run goes on as it was")) return true;
+      return false;
+    }));
+    QCOMPARE(progress.last().at(0).toDouble(), 1.0);
+    QCOMPARE(w.params().n_grains, 200);
+    w.post(sim::StepOnce{10});
+    QVERIFY(wait_for([&] { return latest_step(w) == 50; }));  // the old run, where it was
+  }
+
   void thousandRapidCommandsNoDeadlock() {
     sim::SimWorker w;
     w.start();

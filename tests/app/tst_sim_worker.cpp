@@ -24,6 +24,12 @@ pillar::Params small() {
   p.bar_speedup = 100;
   return p;
 }
+// Whether the worker's message signal (spied on) has carried `text`.
+bool said(const QSignalSpy& messages, const QString& text) {
+  for (const auto& m : messages)
+    if (m.at(0).toString().contains(text)) return true;
+  return false;
+}
 // The newest snapshot's step (the GUI side of the hand-off); -1 before the first one.
 std::int64_t latest_step(sim::SimWorker& w) {
   w.snapshots().take();
@@ -57,11 +63,7 @@ class TstSimWorker : public QObject {
     bad.dt_s = 1e-3;  // beyond the stability limit
     w.post(sim::SetParams{bad});
     QVERIFY(wait_for([&] { return w.commands_applied() == 2; }));
-    QVERIFY(wait_for([&] {
-      for (const auto& m : messages)
-        if (m.at(0).toString().contains("stability limit")) return true;
-      return false;
-    }));
+    QVERIFY(wait_for([&] { return said(messages, "stability limit"); }));
     QCOMPARE(w.params().dt_s, 1e-5);  // the run goes on with what it had
   }
 
@@ -190,11 +192,7 @@ class TstSimWorker : public QObject {
     w.post(sim::SetParams{small()});
     w.post(sim::OpenTrajectory{"/nonexistent/file.h5"});
     QVERIFY(wait_for([&] { return w.commands_applied() == 2; }));
-    QVERIFY(wait_for([&] {
-      for (const auto& m : messages)
-        if (m.at(0).toString().contains("does not exist")) return true;
-      return false;
-    }));
+    QVERIFY(wait_for([&] { return said(messages, "does not exist"); }));
     w.post(sim::StepOnce{10});
     QVERIFY(wait_for([&] { return latest_step(w) >= 10; }));  // the run goes on
   }
@@ -211,11 +209,7 @@ class TstSimWorker : public QObject {
     w.post(sim::StepOnce{300});
     QVERIFY(wait_for([&] { return latest_step(w) == 300; }));
     QVERIFY(undo.isEmpty());
-    QVERIFY(wait_for([&] {
-      for (const auto& m : messages)
-        if (m.at(0).toString().contains("nothing to undo")) return true;
-      return false;
-    }));
+    QVERIFY(wait_for([&] { return said(messages, "nothing to undo"); }));
     pillar::Params changed = small();
     changed.mu_grain = 0.05;
     w.post(sim::SetParams{changed});
@@ -268,11 +262,7 @@ class TstSimWorker : public QObject {
     QVERIFY(wait_for([&] { return !progress.isEmpty(); }));
     w.cancel_packing();
     QVERIFY(wait_for([&] { return w.commands_applied() == 3; }));
-    QVERIFY(wait_for([&] {
-      for (const auto& m : messages)
-        if (m.at(0).toString().contains("the new packing was cancelled; the run goes on as it was")) return true;
-      return false;
-    }));
+    QVERIFY(wait_for([&] { return said(messages, "the new packing was cancelled; the run goes on as it was"); }));
     QCOMPARE(progress.last().at(0).toDouble(), 1.0);
     QCOMPARE(w.params().n_grains, 200);
     w.post(sim::StepOnce{10});

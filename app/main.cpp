@@ -52,10 +52,12 @@ int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "--headless") return exec_headless(argc, argv);
   if (!ui::display_available(argv_names_platform(argc, argv))) {
     // Without a display QApplication would abort with Qt's plugin message; --help needs none.
-    QCoreApplication core(argc, argv);
-    QCommandLineParser parser;
-    ui::add_launch_options(parser);
-    if (argv_asks_help(argc, argv)) parser.process(core);  // prints the help and exits
+    if (argv_asks_help(argc, argv)) {
+      QCoreApplication core(argc, argv);
+      QCommandLineParser parser;
+      ui::add_launch_options(parser);
+      parser.process(core);  // prints the help and exits
+    }
     std::fprintf(stderr, "%s\n", qPrintable(ui::no_display_message()));
     return 2;
   }

@@ -1,7 +1,6 @@
 #include "launch_options.h"
 
 #include <QStringList>
-#include <climits>
 #include <cstdlib>
 #include <optional>
 
@@ -60,8 +59,11 @@ std::variant<LaunchOptions, QString> read_launch_options(const QCommandLineParse
   if (!n)
     return not_a_number("n", parser.value("n"),
                         QString("a whole number of grains (%1 to %2)").arg(pillar::kPackingMinGrains).arg(pillar::kPackingMaxGrains));
-  if (*n < INT_MIN || *n > INT_MAX)
-    return QString("--n: %1 grains is out of range; allowed: %2 to %3").arg(*n).arg(pillar::kPackingMinGrains).arg(pillar::kPackingMaxGrains);
+  try {
+    pillar::check_packing_size(*n);  // the app always packs its first pillar
+  } catch (const pillar::ParamError& e) {
+    return QString::fromUtf8(e.what());
+  }
   o.params.n_grains = int(*n);
   const auto seed = whole_number(parser.value("seed"));
   if (!seed || *seed < 0) return not_a_number("seed", parser.value("seed"), "a whole number from 0");
@@ -77,7 +79,6 @@ std::variant<LaunchOptions, QString> read_launch_options(const QCommandLineParse
     o.params.dt_s = *dt;
   }
   try {
-    pillar::check_packing_size(o.params.n_grains);  // the app always packs its first pillar
     pillar::validate(o.params);  // the other ranges and the dt limit, with the engine's own messages
   } catch (const pillar::ParamError& e) {
     return QString::fromUtf8(e.what());

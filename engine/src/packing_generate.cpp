@@ -94,7 +94,7 @@ PackingOptions packing_options_for(const Params& p) {
   return opt;
 }
 
-void check_packing_size(int n) {
+void check_packing_size(long long n) {
   if (n < kPackingMinGrains || n > kPackingMaxGrains)
     throw ParamError("number of grains N (--n) = " + std::to_string(n) + ": a new packing needs " +
                      std::to_string(kPackingMinGrains) + " to " + std::to_string(kPackingMaxGrains) + " grains");

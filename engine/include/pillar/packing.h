@@ -34,7 +34,7 @@ struct Packing {
 inline constexpr int kPackingMinGrains = 50;
 inline constexpr int kPackingMaxGrains = 200000;
 // Throws ParamError naming N (--n) and this range when a new packing of `n` grains cannot be made.
-void check_packing_size(int n);
+void check_packing_size(long long n);  // wide: a typed-in N is checked before it is narrowed
 
 struct PackingOptions {
   int n = 1000;

@@ -100,6 +100,13 @@ int main(int argc, char** argv) {
     if (!o.play) window.toggle_play();
     auto* poll = new QTimer(&window);
     QObject::connect(poll, &QTimer::timeout, &window, [&window, file, steps, poll] {
+      if (!window.viewport().gl_error().isEmpty()) {  // no frame will ever be drawn: say why, do not wait
+        poll->stop();
+        window.grab().save(file);  // the window, with the reason in its view
+        std::fprintf(stderr, "pillarlab: no screenshot of the grains: OpenGL 3.3 is not available (use pillarlab --headless, which renders without it)\n");
+        QApplication::exit(1);
+        return;
+      }
       const sim::Snapshot* s = window.viewport().current();
       if (!s || s->step < steps) return;
       poll->stop();

@@ -100,3 +100,12 @@ set_tests_properties(gui_without_display_message PROPERTIES LABELS fast TIMEOUT 
 add_test(NAME gui_help_without_display COMMAND env -u DISPLAY -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM $<TARGET_FILE:pillarlab> --help)
 set_tests_properties(gui_help_without_display PROPERTIES LABELS fast TIMEOUT 60
   PASS_REGULAR_EXPRESSION "--screenshot <FILE>.*--after-steps")
+# A display without OpenGL 3.3 (Mesa told to offer 2.1): the view says why and --screenshot
+# fails at once with the reason, instead of waiting for a frame that never comes.
+foreach(name gui_without_gl33 gui_without_gl33_message)
+  add_test(NAME ${name} COMMAND ${XVFB_RUN} -a env MESA_GL_VERSION_OVERRIDE=2.1 $<TARGET_FILE:pillarlab>
+    --n 100 --screenshot ${CMAKE_CURRENT_BINARY_DIR}/${name}.png --after-steps 10)
+endforeach()
+set_tests_properties(gui_without_gl33 PROPERTIES LABELS "fast;gui" TIMEOUT 120 WILL_FAIL TRUE)
+set_tests_properties(gui_without_gl33_message PROPERTIES LABELS "fast;gui" TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "OpenGL 3.3 is not available: the display offers OpenGL 2\\.1.*no screenshot of the grains")

@@ -91,17 +91,19 @@ void SimWorker::start_run(const pillar::Params& p) {
     cancel_packing_ = false;
     emit packing_progress(0.0, "generating the packing");
     try {
-      packing = pillar::generate_packing(opt, p.diameter_large_m, [this](double f, const std::string& s) {
-        emit packing_progress(f, QString::fromStdString(s));
-        if (stop_ || cancel_packing_)
-          throw pillar::ParamError(world_ ? "the new packing was cancelled; the run goes on as it was"
-                                          : "the packing was cancelled");
-      });
+      packing = pillar::generate_packing(
+          opt, p.diameter_large_m,
+          [this](double f, const std::string& s) { emit packing_progress(f, QString::fromStdString(s)); },
+          [this] { return stop_ || cancel_packing_; });  // asked inside each minimisation too
+    } catch (const pillar::Cancelled&) {
+      emit packing_progress(1.0, "no new packing");
+      throw pillar::ParamError(world_ ? "the new packing was cancelled; the run goes on as it was"
+                                      : "the packing was cancelled");
     } catch (...) {
       emit packing_progress(1.0, "no new packing");  // the progress bar goes, whatever stopped it
       throw;
     }
-    emit packing_progress(1.0, "packing ready");
+    emit packing_progress(1.0, kPackingReady);
   } else {
     packing = packing_;
   }

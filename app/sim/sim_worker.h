@@ -42,15 +42,19 @@ class SimWorker : public QThread {
   bool playing() const { return playing_; }
   void request_stop() { stop_ = true; }
   void cancel_export() { cancel_export_ = true; }
-  // Stops a new packing after its current minimisation; the run it would replace goes on.
+  // Stops a new packing (within a few dozen FIRE iterations); the run it would replace goes on.
   void cancel_packing() { cancel_packing_ = true; }
   TripleBuffer<Snapshot>& snapshots() { return snapshots_; }
   std::uint64_t commands_applied() const { return applied_; }
   pillar::Params params() const;  // the parameters of the current run (copy, locked)
 
+ public:
+  static constexpr const char* kPackingReady = "packing ready";
+
  signals:
   void samples_ready(QVector<sim::Sample> samples);  // batched, in order, nothing dropped
   void run_reset(double width0_D, double height0_D);  // a new run started (plots clear)
+  // fraction 1.0 ends a packing: status kPackingReady if it made one, anything else if not.
   void packing_progress(double fraction, QString status);
   void message(QString text);                          // errors and warnings, for the status bar
   void snapshot_published();                           // coalesced by the GUI

@@ -80,12 +80,12 @@ MainWindow::MainWindow(const pillar::Params& initial, QWidget* parent) : QMainWi
   statusBar()->addWidget(status_, 1);
   statusBar()->addPermanentWidget(progress_);
   cancel_packing_ = new QPushButton("Cancel");
-  cancel_packing_->setToolTip("Stop the new packing (after its current minimisation); the run goes on as it was");
+  cancel_packing_->setToolTip("Stop the new packing; the run goes on as it was");
   cancel_packing_->setVisible(false);
   statusBar()->addPermanentWidget(cancel_packing_);
   connect(cancel_packing_, &QPushButton::clicked, this, [this] {
     worker_->cancel_packing();
-    status_->setText("packing: cancelling after the current minimisation...");
+    status_->setText("packing: cancelling...");
   });
   build_toolbar();
   build_menus();
@@ -112,6 +112,14 @@ MainWindow::MainWindow(const pillar::Params& initial, QWidget* parent) : QMainWi
     cancel_packing_->setVisible(f < 1.0);
     progress_->setValue(int(100 * f));
     status_->setText("packing: " + s);
+    // Seen only while no pillar is drawn: the first packing, or after one that did not finish.
+    if (f < 1.0)
+      viewport_->set_placeholder(QString("Generating the packing (%1 %): %2").arg(int(100 * f)).arg(s));
+    else if (s == sim::SimWorker::kPackingReady)
+      viewport_->set_placeholder({});
+    else
+      viewport_->set_placeholder("No pillar: the packing did not finish (the status bar says why).\n"
+                                 "Apply and restart (Parameters panel) packs again; File > Open trajectory opens a run.");
   });
   connect(worker_, &sim::SimWorker::message, this, [this](const QString& m) {
     statusBar()->showMessage(m, 15000);

@@ -2,9 +2,11 @@
 
 #include <QMouseEvent>
 #include <QOpenGLContext>
+#include <QOpenGLFunctions>
 #include <QPainter>
 #include <QWheelEvent>
 #include <cmath>
+#include <cstdio>
 
 #include <thread>
 
@@ -49,9 +51,25 @@ void ViewportWidget::resizeEvent(QResizeEvent* e) {
   overlay_->setGeometry(rect());
 }
 
+void ViewportWidget::set_placeholder(const QString& text) {
+  placeholder_ = text;
+  overlay_->update();
+}
+
 void ViewportWidget::paint_2d(QPainter& p, int w, int h) {
   const sim::Snapshot* s = current();
-  if (!s) return;
+  const QString missing_gl = gl_error_.isEmpty() ? QString() : "OpenGL 3.3 is not available, so the grains cannot be drawn:\n" + gl_error_ + "\n(the headless mode renders without it: pillarlab --headless)";
+  if (!s || !missing_gl.isEmpty()) {
+    const QString text = missing_gl.isEmpty() ? placeholder_ : missing_gl;
+    if (text.isEmpty()) return;
+    if (!missing_gl.isEmpty()) p.fillRect(0, 0, w, h, Qt::white);  // the GL surface was never cleared
+    QFont font = p.font();
+    font.setPixelSize(std::max(12, h / 40));
+    p.setFont(font);
+    p.setPen(QColor(70, 70, 70));
+    p.drawText(QRect(w / 10, 0, w * 8 / 10, h), Qt::AlignCenter | Qt::TextWordWrap, text);
+    return;
+  }
   const QString caption = QString("strain %1   step %2").arg(s->strain, 0, 'f', 4).arg(s->step);
   render::paint_overlay(p, w, h, colours_, camera_.px_per_D, caption);
   paint_inspector(p);
@@ -114,17 +132,30 @@ void ViewportWidget::select_grain(int index) {
 }
 
 void ViewportWidget::initializeGL() {
-  std::string error;
   QOpenGLContext* ctx = context();
-  gl_ready_ = gl_.load([ctx](const char* name) { return reinterpret_cast<void*>(ctx->getProcAddress(name)); }, &error) &&
-              renderer_.init(gl_, &error);
-  if (!gl_ready_) gl_error_ = QString::fromStdString(error);
+  const QSurfaceFormat got = ctx->format();
+  std::string error;
+  if (got.majorVersion() * 10 + got.minorVersion() < 33) {  // said plainly, before a shader fails obscurely
+    const auto* renderer = reinterpret_cast<const char*>(ctx->functions()->glGetString(GL_RENDERER));
+    error = QString("the display offers OpenGL %1.%2 (%3)")
+                .arg(got.majorVersion())
+                .arg(got.minorVersion())
+                .arg(renderer ? renderer : "unknown renderer")
+                .toStdString();
+  } else {
+    gl_ready_ = gl_.load([ctx](const char* name) { return reinterpret_cast<void*>(ctx->getProcAddress(name)); }, &error) &&
+                renderer_.init(gl_, &error);
+  }
+  if (gl_ready_) return;
+  gl_error_ = QString::fromStdString(error).trimmed();
+  std::fprintf(stderr, "pillarlab: OpenGL 3.3 is not available: %s\n", qPrintable(gl_error_));
 }
 
 void ViewportWidget::paintGL() {
   const int w = int(width() * devicePixelRatioF()), h = int(height() * devicePixelRatioF());
   if (!gl_ready_) {
     overlay_->setToolTip("OpenGL 3.3 is not available: " + gl_error_);
+    overlay_->update();  // says so in the view as well
     return;
   }
   if (buffer_.take()) {

@@ -31,6 +31,12 @@ class ViewportWidget : public QOpenGLWidget {
   const render::ColourScale& colours() const { return colours_; }
   // The 2D layer (colour bar, scale bar, caption, inspector) in device pixels of the view.
   void paint_2d(QPainter& p, int width, int height);
+  // Shown centred in the view while there is no pillar to draw (a first packing, one that
+  // failed); empty: nothing. A missing OpenGL 3.3 is always said there.
+  void set_placeholder(const QString& text);
+  QString placeholder() const { return placeholder_; }
+  // Why OpenGL 3.3 cannot draw here, once the view has been shown; empty when it can.
+  QString gl_error() const { return gl_error_; }
   // The view as drawn plus its 2D layer, for figure export.
   QImage grab_with_overlay();
   // The same view rendered afresh at width x height (any resolution) by the headless renderer,
@@ -66,6 +72,7 @@ class ViewportWidget : public QOpenGLWidget {
   int selected_ = -1;
   QPoint drag_from_;
   QString gl_error_;
+  QString placeholder_;
   QWidget* overlay_ = nullptr;  // raster-painted child: QPainter never touches the GL surface
 };
 

@@ -39,9 +39,10 @@ struct Trial {
 constexpr double kSearchTolerance = 1e-7;  // relative energy change per iteration
 
 // Minimises to `tolerance` (continuing from where the state is) and returns the pressure.
-double relax(PackingSystem& s, double tolerance, int& count, long* iterations = nullptr) {
+double relax(PackingSystem& s, double tolerance, int& count, const CancelFn& cancelled,
+             long* iterations = nullptr) {
   std::vector<double> fx, fy;
-  const long it = s.minimise(tolerance);
+  const long it = s.minimise(tolerance, cancelled);
   s.compute(fx, fy);
   if (iterations) *iterations = it;
   ++count;
@@ -100,7 +101,8 @@ void check_packing_size(long long n) {
                      std::to_string(kPackingMinGrains) + " to " + std::to_string(kPackingMaxGrains) + " grains");
 }
 
-Packing generate_packing(const PackingOptions& opt, double d_large_m, const ProgressFn& progress) {
+Packing generate_packing(const PackingOptions& opt, double d_large_m, const ProgressFn& progress,
+                         const CancelFn& cancelled) {
   check_packing_size(opt.n);
   if (!(opt.small_over_large > 0.2 && opt.small_over_large < 1.0))
     throw ParamError("d/D must lie between 0.2 and 1");
@@ -128,7 +130,7 @@ Packing generate_packing(const PackingOptions& opt, double d_large_m, const Prog
   report(0.0, "minimising the random start");
   const double search_tolerance = std::max(kSearchTolerance, opt.energy_tolerance);
   PackingSystem jammed(x, y, radius, lambda, 2 * lambda, opt.threads);
-  double p_jammed = relax(jammed, search_tolerance, minimisations);
+  double p_jammed = relax(jammed, search_tolerance, minimisations, cancelled);
   if (p_jammed <= opt.pressure_target)
     throw ParamError("the random start did not jam: raise the initial area fraction");
 
@@ -159,7 +161,7 @@ Packing generate_packing(const PackingOptions& opt, double d_large_m, const Prog
     }
     if (unjammed && unjammed_scale - 1 <= opt.expansion_resolution * (1 + 1e-9)) {
       // The bracket is closed at the search tolerance: the packing gets the study's tolerance.
-      const double p_end = relax(*unjammed, opt.energy_tolerance, minimisations);
+      const double p_end = relax(*unjammed, opt.energy_tolerance, minimisations, cancelled);
       if (p_end > opt.pressure_target) {  // jammed after all: the search goes on above it
         phi_prev = jammed.area_fraction();
         p_prev = p_jammed;
@@ -177,7 +179,7 @@ Packing generate_packing(const PackingOptions& opt, double d_large_m, const Prog
       if (!opt.certify_jammed_neighbour) break;
       PackingSystem check = jammed;
       report(0.96, "certifying the jammed neighbour at the study's tolerance");
-      p_neighbour = relax(check, opt.energy_tolerance, minimisations);
+      p_neighbour = relax(check, opt.energy_tolerance, minimisations, cancelled);
       if (p_neighbour > opt.pressure_target) {
         certified = true;
         break;
@@ -197,7 +199,7 @@ Packing generate_packing(const PackingOptions& opt, double d_large_m, const Prog
     PackingSystem trial = jammed;
     trial.scale_box(1 + step);
     long iterations = 0;
-    const double p = relax(trial, search_tolerance, minimisations, &iterations);
+    const double p = relax(trial, search_tolerance, minimisations, cancelled, &iterations);
     {
       std::ostringstream s;
       s << "phi = " << trial.area_fraction() << ", p = " << p << " eps/D^2 (" << iterations

@@ -1,6 +1,7 @@
 #include "packing_system.h"
 
 #include "parallel.h"
+#include "pillar/errors.h"
 
 #include <algorithm>
 #include <cmath>
@@ -244,7 +245,8 @@ double PackingSystem::area_fraction() const {
   return a / (box_x_ * box_y_);
 }
 
-long PackingSystem::minimise(double energy_tolerance, long max_iterations) {
+long PackingSystem::minimise(double energy_tolerance, const std::function<bool()>& cancelled,
+                             long max_iterations) {
   const int n = size();
   // FIRE parameters (Bitzek et al. 2006); unit masses; dt in units of sqrt(m D^2/eps).
   const double dt_max = 0.05, f_inc = 1.1, f_dec = 0.5, alpha0 = 0.1, f_alpha = 0.99;
@@ -261,6 +263,7 @@ long PackingSystem::minimise(double energy_tolerance, long max_iterations) {
   long it = 0;
   int calm_iterations = 0;
   for (; it < max_iterations; ++it) {
+    if (cancelled && it % kCancelCheckIterations == 0 && cancelled()) throw Cancelled("the packing was cancelled");
     const auto norms = deterministic_sums<3>(*pool_, size_t(n), [&](size_t i, std::array<double, 3>& acc) {
       acc[0] += fx[i] * vx[i] + fy[i] * vy[i];
       acc[1] += vx[i] * vx[i] + vy[i] * vy[i];

@@ -2,6 +2,7 @@
 // Pair potential U(r) = eps[(s/r)^12 - 2 (s/r)^6] + eps for r < s (shifted by +eps so that it
 // vanishes beyond contact; forces are unchanged), s = r_i + r_j.
 #pragma once
+#include <functional>
 #include <vector>
 
 #include "cell_grid.h"
@@ -38,8 +39,11 @@ class PackingSystem {
 
   // FIRE minimisation (Bitzek et al. 2006) until the relative change of energy per particle
   // between iterations is below energy_tolerance, or the energy vanishes (no overlaps).
-  // Returns the number of iterations.
-  long minimise(double energy_tolerance, long max_iterations = 2000000);
+  // Returns the number of iterations. `cancelled` (may be empty) is asked every
+  // kCancelCheckIterations iterations; true throws pillar::Cancelled.
+  static constexpr long kCancelCheckIterations = 32;
+  long minimise(double energy_tolerance, const std::function<bool()>& cancelled = {},
+                long max_iterations = 2000000);
 
   void move(int i, double dx, double dy);
 

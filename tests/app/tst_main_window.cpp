@@ -5,6 +5,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QStatusBar>
 #include <QSurfaceFormat>
 #include <QtTest>
 #include <set>
@@ -158,6 +159,26 @@ class TstMainWindow : public QObject {
     QVERIFY(QTest::qWaitFor([&] { return w.unsaved_frames() >= 1; }, 90000));
     when_shown<QMessageBox>([](QMessageBox* box) { box->button(QMessageBox::Discard)->click(); });
     QVERIFY(w.close());
+  }
+
+  // With no pillar to draw, the view says why: while the first packing runs, and after it was
+  // cancelled (with the Cancel button beside its progress bar) how to get one.
+  void aViewWithoutAPillarSaysWhy() {
+    pillar::Params p;
+    p.n_grains = 64000;  // a long packing
+    ui::MainWindow w(p);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(QTest::qWaitFor([&] { return w.viewport().placeholder().startsWith("Generating the packing"); }, 30000));
+    QPushButton* cancel = nullptr;
+    for (QPushButton* b : w.statusBar()->findChildren<QPushButton*>())
+      if (b->text() == "Cancel") cancel = b;
+    QVERIFY(cancel && cancel->isVisible());
+    QTest::mouseClick(cancel, Qt::LeftButton);
+    QVERIFY(QTest::qWaitFor([&] { return w.viewport().placeholder().startsWith("No pillar"); }, 10000));
+    QVERIFY(w.viewport().placeholder().contains("Apply and restart"));
+    QVERIFY(!cancel->isVisible());
+    QVERIFY(!w.viewport().current());
   }
 
   void presetsAreOffered() {

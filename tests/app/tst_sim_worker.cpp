@@ -256,17 +256,34 @@ class TstSimWorker : public QObject {
     w.post(sim::StepOnce{40});
     QVERIFY(wait_for([&] { return latest_step(w) == 40; }));
     pillar::Params big = small();
-    big.n_grains = 8000;  // seconds of packing: time to cancel it
+    // N = 64000: its first minimisation alone took 28 s to reach a cancel asked only between
+    // minimisations; the cancel is asked inside them too (measured: 10 ms), so 10 s is ample.
+    big.n_grains = 64000;
     progress.clear();
     w.post(sim::SetParams{big});
     QVERIFY(wait_for([&] { return !progress.isEmpty(); }));
+    QTest::qWait(1000);  // well inside the first minimisation
     w.cancel_packing();
-    QVERIFY(wait_for([&] { return w.commands_applied() == 3; }));
+    QVERIFY2(wait_for([&] { return w.commands_applied() == 3; }, 10000), "the packing did not stop within 10 s of Cancel");
     QVERIFY(wait_for([&] { return said(messages, "the new packing was cancelled; the run goes on as it was"); }));
     QCOMPARE(progress.last().at(0).toDouble(), 1.0);
     QCOMPARE(w.params().n_grains, 200);
     w.post(sim::StepOnce{10});
     QVERIFY(wait_for([&] { return latest_step(w) == 50; }));  // the old run, where it was
+  }
+
+  // Closing the window stops the worker; in the middle of a large packing that is as prompt.
+  void stopDuringAPackingIsPrompt() {
+    sim::SimWorker w;
+    QSignalSpy progress(&w, &sim::SimWorker::packing_progress);
+    w.start();
+    pillar::Params big = small();
+    big.n_grains = 64000;
+    w.post(sim::SetParams{big});
+    QVERIFY(wait_for([&] { return !progress.isEmpty(); }));
+    QTest::qWait(1000);
+    w.request_stop();
+    QVERIFY2(w.wait(10000), "the worker did not stop within 10 s during a packing");
   }
 
   void thousandRapidCommandsNoDeadlock() {

@@ -2,6 +2,7 @@
 #include <QtTest>
 
 #include "packing_checks.h"
+#include "pillar/errors.h"
 #include "pillar/packing.h"
 #include "pillar/params.h"
 
@@ -69,6 +70,34 @@ class TstPacking : public QObject {
     });
     QVERIFY(calls > 2);
     QCOMPARE(last, 1.0);
+  }
+
+  // The cancel question is asked inside a minimisation, not only between them (where the
+  // progress comes): the first minimisation alone runs thousands of FIRE iterations.
+  void cancelStopsInsideAMinimisation() {
+    pillar::PackingOptions opt;
+    opt.n = 1000;
+    int reports = 0, asks = 0, reports_when_cancelled = -1;
+    auto count_reports = [&](double, const std::string&) { ++reports; };
+    auto cancel_at_fifth_ask = [&] {
+      if (++asks < 5) return false;
+      reports_when_cancelled = reports;
+      return true;
+    };
+    QVERIFY_THROWS_EXCEPTION(pillar::Cancelled, pillar::generate_packing(opt, 1.0, count_reports, cancel_at_fifth_ask));
+    QCOMPARE(asks, 5);
+    QCOMPARE(reports_when_cancelled, 1);  // only "minimising the random start" so far
+  }
+
+  void anUnusedCancelChangesNothing() {
+    pillar::PackingOptions opt;
+    opt.n = 100;
+    int asks = 0;
+    const pillar::Packing plain = pillar::generate_packing(opt, 1.0);
+    const pillar::Packing asked = pillar::generate_packing(opt, 1.0, {}, [&] { return ++asks < 0; });
+    QVERIFY(asks > 0);
+    QVERIFY(plain.x_m == asked.x_m);
+    QVERIFY(plain.y_m == asked.y_m);
   }
 };
 

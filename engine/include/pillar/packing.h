@@ -61,10 +61,15 @@ PackingOptions packing_options_for(const Params& p);
 // Progress callback: fraction in [0,1] (an estimate) and a short status line.
 using ProgressFn = std::function<void(double fraction, const std::string& status)>;
 
+// Asked often during the packing (every few dozen FIRE iterations, well under a second apart at
+// N = 64000): true stops it with pillar::Cancelled. The progress callback alone comes only
+// between minimisations, which at large N can be tens of seconds apart.
+using CancelFn = std::function<bool()>;
+
 // Generates the jammed packing in units of D (large diameter 1) and returns the pillar in SI
 // (scaled by diameter_large_m). Deterministic in (options, diameter_large_m), and the same for
 // every thread count.
 Packing generate_packing(const PackingOptions& options, double diameter_large_m,
-                         const ProgressFn& progress = {});
+                         const ProgressFn& progress = {}, const CancelFn& cancelled = {});
 
 }  // namespace pillar

@@ -42,8 +42,12 @@ case "${1:-}" in
     install_packages
     build build
     if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then
-      # The desktop app on the study's N = 1000 pillar.
-      exec ./build/app/pillarlab --n 1000 --seed 1
+      # The desktop app on the study's N = 1000 pillar, if a window can open (a stale $DISPLAY,
+      # with no X server behind it, is said and falls through to the headless job).
+      if ./build/app/pillarlab --check-display; then
+        exec ./build/app/pillarlab --n 1000 --seed 1
+      fi
+      echo "pillarlab.sh: so the headless main job runs instead" >&2
     fi
     # No display: the headless main job. The N = 1000 pillar to strain 0.05 (bar speed-up 100),
     # then a movie of it coloured by speed, rendered with the app's renderer through OSMesa.

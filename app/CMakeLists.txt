@@ -64,6 +64,7 @@ add_library(pillar_gui STATIC
   sim/work_precision_table.cpp
   ui/affine_local.cpp
   ui/launch_options.cpp
+  ui/x_display_probe.cpp
   ui/viewport_widget.cpp
   ui/plot_panel.cpp
   ui/parameter_panel.cpp

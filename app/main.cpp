@@ -39,6 +39,12 @@ bool argv_names_platform(int argc, char** argv) {
   return false;
 }
 
+bool argv_has(int argc, char** argv, const char* option) {
+  for (int k = 1; k < argc; ++k)
+    if (std::string(argv[k]) == option) return true;
+  return false;
+}
+
 bool argv_asks_help(int argc, char** argv) {
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
@@ -50,7 +56,12 @@ bool argv_asks_help(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "--headless") return exec_headless(argc, argv);
-  if (!ui::display_available(argv_names_platform(argc, argv))) {
+  const auto no_display = ui::no_display_reason(argv_names_platform(argc, argv));
+  if (argv_has(argc, argv, "--check-display")) {  // for scripts: pillarlab.sh run picks the GUI or the headless job
+    if (no_display) std::fprintf(stderr, "%s\n", qPrintable(*no_display));
+    return no_display ? 2 : 0;
+  }
+  if (const auto& why = no_display) {
     // Without a display QApplication would abort with Qt's plugin message; --help needs none.
     if (argv_asks_help(argc, argv)) {
       QCoreApplication core(argc, argv);
@@ -58,7 +69,7 @@ int main(int argc, char** argv) {
       ui::add_launch_options(parser);
       parser.process(core);  // prints the help and exits
     }
-    std::fprintf(stderr, "%s\n", qPrintable(ui::no_display_message()));
+    std::fprintf(stderr, "%s\n", qPrintable(*why));
     return 2;
   }
   QSurfaceFormat format;  // before QApplication (design.md)

@@ -100,6 +100,15 @@ set_tests_properties(gui_without_display_message PROPERTIES LABELS fast TIMEOUT 
 add_test(NAME gui_help_without_display COMMAND env -u DISPLAY -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM $<TARGET_FILE:pillarlab> --help)
 set_tests_properties(gui_help_without_display PROPERTIES LABELS fast TIMEOUT 60
   PASS_REGULAR_EXPRESSION "--screenshot <FILE>.*--after-steps")
+# A stale $DISPLAY (no X server there): the same kind of message, not Qt's abort.
+add_test(NAME gui_with_stale_display_message COMMAND env -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM DISPLAY=:4719 $<TARGET_FILE:pillarlab>)
+set_tests_properties(gui_with_stale_display_message PROPERTIES LABELS fast TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "DISPLAY is ':4719', but no X server answers there.*--headless run")
+# `pillarlab --check-display` (pillarlab.sh run asks it to pick the GUI or the headless job).
+add_test(NAME gui_check_display COMMAND ${XVFB_RUN} -a $<TARGET_FILE:pillarlab> --check-display)
+add_test(NAME gui_check_display_stale COMMAND env -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM DISPLAY=:4719 $<TARGET_FILE:pillarlab> --check-display)
+set_tests_properties(gui_check_display gui_check_display_stale PROPERTIES LABELS fast TIMEOUT 60)
+set_tests_properties(gui_check_display_stale PROPERTIES WILL_FAIL TRUE)
 # A display without OpenGL 3.3 (Mesa told to offer 2.1): the view says why and --screenshot
 # fails at once with the reason, instead of waiting for a frame that never comes.
 foreach(name gui_without_gl33 gui_without_gl33_message)

@@ -6,6 +6,7 @@
 
 #include "pillar/errors.h"
 #include "pillar/packing.h"
+#include "x_display_probe.h"
 
 namespace ui {
 
@@ -48,6 +49,7 @@ void add_launch_options(QCommandLineParser& parser) {
       {"presentation", "start in presentation mode (full screen, view and curve side by side)"},
       {"screenshot", "grab the window to FILE once --after-steps steps have run, then quit", "FILE"},
       {"after-steps", "steps before the screenshot (a whole number from 0)", "K", "300"},
+      {"check-display", "only say whether a window can open here: exit 0 if so, else why (exit 2)"},
   });
 }
 
@@ -106,19 +108,23 @@ std::variant<LaunchOptions, QString> read_launch_options(const QCommandLineParse
   return o;
 }
 
-bool display_available(bool argv_has_platform) {
-  const auto set = [](const char* name) {
+std::optional<QString> no_display_reason(bool argv_has_platform) {
+  const auto value = [](const char* name) {
     const char* v = std::getenv(name);
-    return v && *v;
+    return std::string(v ? v : "");
   };
-  return argv_has_platform || set("QT_QPA_PLATFORM") || set("DISPLAY") || set("WAYLAND_DISPLAY");
-}
-
-QString no_display_message() {
-  return "pillarlab: no display to open the window on ($DISPLAY and $WAYLAND_DISPLAY are not set).\n"
-         "  Start it from a desktop session, or under a virtual one: xvfb-run -a pillarlab\n"
-         "  Without any display: pillarlab --headless run --n 1000 --strain 0.05 --speedup 100 --out pillar.h5\n"
-         "  (the same as pillarlab-cli; `pillarlab --headless --help` lists its commands).";
+  if (argv_has_platform || !value("QT_QPA_PLATFORM").empty() || !value("WAYLAND_DISPLAY").empty()) return std::nullopt;
+  const std::string display = value("DISPLAY");
+  const QString instead =
+      "  Start it from a desktop session, or under a virtual one: xvfb-run -a pillarlab\n"
+      "  Without any display: pillarlab --headless run --n 1000 --strain 0.05 --speedup 100 --out pillar.h5\n"
+      "  (the same as pillarlab-cli; `pillarlab --headless --help` lists its commands).";
+  if (display.empty())
+    return "pillarlab: no display to open the window on ($DISPLAY and $WAYLAND_DISPLAY are not set).\n" + instead;
+  if (probe_x_display(display) == XAnswer::Silent)
+    return QString("pillarlab: $DISPLAY is '%1', but no X server answers there (a closed ssh -X session or a "
+                   "stopped Xvfb?).\n").arg(QString::fromStdString(display)) + instead;
+  return std::nullopt;
 }
 
 }  // namespace ui

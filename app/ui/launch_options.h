@@ -3,6 +3,7 @@
 #pragma once
 #include <QCommandLineParser>
 #include <QString>
+#include <optional>
 #include <variant>
 
 #include "pillar/params.h"
@@ -30,11 +31,9 @@ void add_launch_options(QCommandLineParser& parser);
 std::variant<LaunchOptions, QString> read_launch_options(const QCommandLineParser& parser,
                                                          const pillar::Params& defaults);
 
-// Whether Qt can open a window here: a platform named by QT_QPA_PLATFORM or -platform, or an X11
-// or Wayland display. `argv_has_platform` says whether -platform is on the command line.
-bool display_available(bool argv_has_platform);
-
-// The message for a start without a display: what is missing and what to run instead.
-QString no_display_message();
+// Why Qt cannot open a window here, with what to run instead; nothing when there is a display
+// for Qt to try: a platform named by QT_QPA_PLATFORM or -platform (`argv_has_platform`), a
+// Wayland display, or an X display whose server answers (x_display_probe.h).
+std::optional<QString> no_display_reason(bool argv_has_platform);
 
 }  // namespace ui

@@ -1,10 +1,41 @@
 // The desktop app's command line: every bad value is refused before a window opens, with a
 // message naming the option, what it got and what is allowed; good values reach the options.
 #include <QtTest>
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstring>
 
 #include "launch_options.h"
+#include "x_display_probe.h"
 
 namespace {
+// A listening socket on an abstract unix name, as an X server opens; -1 if it cannot.
+int listening_abstract_socket(const std::string& name) {
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::memcpy(addr.sun_path + 1, name.data(), name.size());
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
+  const socklen_t len = socklen_t(offsetof(sockaddr_un, sun_path) + 1 + name.size());
+  if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&addr), len) != 0 || ::listen(fd, 4) != 0) return -1;
+  return fd;
+}
+
+// A listening TCP socket on 127.0.0.1:port, as an X server for a remote display opens; -1 if not.
+int listening_tcp_socket(int port) {
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(std::uint16_t(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 || ::listen(fd, 4) != 0) return -1;
+  return fd;
+}
+
 // Parses `args` (without the program name) as pillarlab would.
 std::variant<ui::LaunchOptions, QString> read(const QStringList& args) {
   QCommandLineParser parser;
@@ -86,18 +117,46 @@ class TstLaunchOptions : public QObject {
     qunsetenv("DISPLAY");
     qunsetenv("WAYLAND_DISPLAY");
     qunsetenv("QT_QPA_PLATFORM");
-    const bool none = ui::display_available(false);
-    const bool with_platform_option = ui::display_available(true);
-    qputenv("DISPLAY", ":0");
-    const bool x11 = ui::display_available(false);
+    const auto none = ui::no_display_reason(false);
+    const auto with_platform_option = ui::no_display_reason(true);
+    // An X server stands in: a socket listening where display :4711 would be.
+    const int server = listening_abstract_socket("/tmp/.X11-unix/X4711");
+    qputenv("DISPLAY", ":4711.0");
+    const auto answering = ui::no_display_reason(false);
+    qputenv("DISPLAY", ":4712");  // nobody there
+    const auto stale = ui::no_display_reason(false);
+    qputenv("WAYLAND_DISPLAY", "wayland-0");
+    const auto wayland = ui::no_display_reason(false);
+    qunsetenv("WAYLAND_DISPLAY");
     qunsetenv("DISPLAY");
     qputenv("QT_QPA_PLATFORM", "offscreen");
-    const bool offscreen = ui::display_available(false);
+    const auto offscreen = ui::no_display_reason(false);
     const char* names[] = {"DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM"};
     for (int k = 0; k < 3; ++k) saved[k].isNull() ? qunsetenv(names[k]) : qputenv(names[k], saved[k]);
-    QVERIFY(!none);
-    QVERIFY(with_platform_option && x11 && offscreen);
-    QVERIFY(ui::no_display_message().contains("--headless"));
+    ::close(server);
+    QVERIFY(server >= 0);
+    QVERIFY(none && none->contains("$DISPLAY and $WAYLAND_DISPLAY are not set") && none->contains("--headless"));
+    QVERIFY(!with_platform_option && !answering && !wayland && !offscreen);
+    QVERIFY(stale);
+    QVERIFY2(stale->contains("$DISPLAY is ':4712', but no X server answers there") && stale->contains("xvfb-run"), qPrintable(*stale));
+  }
+
+  void xDisplaysAreProbedWhereTheyListen() {
+    const int server = listening_abstract_socket("/tmp/.X11-unix/X4713");
+    QVERIFY(server >= 0);
+    QCOMPARE(ui::probe_x_display(":4713"), ui::XAnswer::Answers);
+    QCOMPARE(ui::probe_x_display("unix:4713.1"), ui::XAnswer::Answers);
+    ::close(server);
+    QCOMPARE(ui::probe_x_display(":4713"), ui::XAnswer::Silent);
+    QCOMPARE(ui::probe_x_display("127.0.0.1:4714", 500), ui::XAnswer::Silent);  // TCP 10714: nothing
+    const int remote = listening_tcp_socket(6000 + 4714);
+    QVERIFY(remote >= 0);
+    QCOMPARE(ui::probe_x_display("127.0.0.1:4714.0", 500), ui::XAnswer::Answers);
+    QCOMPARE(ui::probe_x_display("localhost:4714", 500), ui::XAnswer::Answers);
+    ::close(remote);
+    QCOMPARE(ui::probe_x_display("/private/tmp/launch-x/org.xquartz:0"), ui::XAnswer::Unknown);
+    QCOMPARE(ui::probe_x_display("garbage"), ui::XAnswer::Unknown);
+    QCOMPARE(ui::probe_x_display(":99999999999"), ui::XAnswer::Unknown);
   }
 };
 

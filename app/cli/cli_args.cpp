@@ -1,5 +1,6 @@
 #include "cli_args.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 
@@ -44,6 +45,14 @@ double Args::number(const std::string& key, double fallback) const {
   if (end == v->c_str() || *end != 0)
     throw UsageError("option --" + key + " expects a number, got '" + *v + "'");
   return d;
+}
+
+int Args::whole_number(const std::string& key, int fallback, int lo, int hi) const {
+  const double d = number(key, fallback);
+  if (!(d >= lo && d <= hi && d == std::floor(d)))
+    throw UsageError("--" + key + " must be a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) +
+                     ", got '" + get(key).value_or("") + "'");
+  return int(d);
 }
 
 void Args::check_known(const std::set<std::string>& allowed, bool allow_params) const {

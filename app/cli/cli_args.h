@@ -23,6 +23,9 @@ class Args {
   bool flag(const std::string& key) const { return flags_.count(key) > 0; }
   std::optional<std::string> get(const std::string& key) const;
   double number(const std::string& key, double fallback) const;
+  // A whole number in [lo, hi]; throws UsageError naming --key, what it got and the range
+  // ("12.5" frames per second is refused, not cut to 12).
+  int whole_number(const std::string& key, int fallback, int lo, int hi) const;
   const std::vector<std::string>& positional() const { return positional_; }
   // Throws UsageError naming the first option not in `allowed` (nor a parameter key).
   void check_known(const std::set<std::string>& allowed, bool allow_params) const;

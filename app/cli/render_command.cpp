@@ -48,11 +48,11 @@ int render_command(const std::vector<std::string>& words) {
   if (args.positional().size() != 1) throw UsageError("render takes one trajectory file (see --help)");
   if (!args.has("frames") && !args.has("movie")) throw UsageError("render needs --frames <dir> and/or --movie <file.mp4>");
   const auto field = render::field_from_name(QString::fromStdString(args.get("field").value_or("v")));
-  if (!field) throw UsageError("unknown --field; one of: " + render::field_names().join(", ").toStdString());
-  const int width = int(args.number("width", 1920)), height = int(args.number("height", 1080));
-  if (width < 64 || height < 64 || width > 8192 || height > 8192) throw UsageError("--width and --height must lie in 64 .. 8192");
-  const int fps = int(args.number("fps", 25));
-  if (fps < 1 || fps > 120) throw UsageError("--fps must lie in 1 .. 120");
+  if (!field)
+    throw UsageError("unknown --field '" + args.get("field").value_or("") + "'; one of: " +
+                     render::field_names().join(", ").toStdString());
+  const int width = args.whole_number("width", 1920, 64, 8192), height = args.whole_number("height", 1080, 64, 8192);
+  const int fps = args.whole_number("fps", 25, 1, 120);
   ensure_gui_application();
   TrajectoryIndex index(args.positional()[0]);
   const double tau = args.has("interval") ? parse_fraction(*args.get("interval")) : 2.0 / 15;

@@ -217,10 +217,9 @@ int run_command(const std::vector<std::string>& words) {
   const std::string out_path = args.get("out").value_or("run.h5");
   const std::string csv_path = args.get("csv").value_or(default_csv(out_path));
   const double strain = args.number("strain", 0.05), every = args.number("every", 0.001);
-  const int per_frame = int(args.number("samples-per-frame", 10));
+  const int per_frame = args.whole_number("samples-per-frame", 10, 1, 10000);
   if (!(strain > 0 && strain < 0.9)) throw UsageError("--strain must lie in (0, 0.9)");
   if (!(every > 0 && every <= strain)) throw UsageError("--every must lie in (0, --strain]");
-  if (per_frame < 1 || per_frame > 10000) throw UsageError("--samples-per-frame must lie in 1 .. 10000");
   if (!args.has("packing")) pillar::validate(params);  // bad parameters first, and before minutes of packing work
   keep_existing(out_path, args, ", choose another --out, or continue it: pillarlab-cli resume " + out_path + " --strain <e>");
   keep_existing(csv_path, args, " or choose another --csv");
@@ -250,7 +249,7 @@ int run_command(const std::vector<std::string>& words) {
   StressTable table(csv_path, params);
   std::unique_ptr<RunMovie> movie;
   if (auto path = args.get("movie"))
-    movie = std::make_unique<RunMovie>(*path, args.get("field").value_or("v"), int(args.number("fps", 25)));
+    movie = std::make_unique<RunMovie>(*path, args.get("field").value_or("v"), args.whole_number("fps", 25, 1, 120));
   const pillar::Observables o = world.observe();
   out.write_sample(o);
   table.add(o);

@@ -96,6 +96,14 @@ class TstCli : public QObject {
     QTest::newRow("resume missing") << QStringList{"resume", "/nonexistent/x.h5", "--strain", "0.1"} << 1 << "does not exist";
     QTest::newRow("unknown command") << QStringList{"fly"} << 2 << "unknown command";
     QTest::newRow("bad lever arm") << QStringList{"run", "--lever-arm", "long"} << 2 << "lever-arm";
+    QTest::newRow("fractional samples per frame")
+        << QStringList{"run", "--samples-per-frame", "2.5"} << 2 << "--samples-per-frame must be a whole number from 1 to 10000, got '2.5'";
+    QTest::newRow("fractional fps") << QStringList{"render", "x.h5", "--movie", "x.mp4", "--fps", "12.5"} << 2
+                                    << "--fps must be a whole number from 1 to 120, got '12.5'";
+    QTest::newRow("tiny movie") << QStringList{"render", "x.h5", "--movie", "x.mp4", "--width", "10"} << 2
+                                << "--width must be a whole number from 64 to 8192, got '10'";
+    QTest::newRow("unknown field named") << QStringList{"render", "x.h5", "--movie", "x.mp4", "--field", "heat"} << 2
+                                         << "unknown --field 'heat'; one of: species, v";
   }
   void badInputIsExplained() {
     QFETCH(QStringList, args);

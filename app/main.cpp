@@ -99,6 +99,7 @@ int main(int argc, char** argv) {
   const ui::LaunchOptions& o = std::get<ui::LaunchOptions>(read);
   ui::MainWindow window(o.params);
   window.set_field(o.field);
+  window.set_pause_strain(o.pause_strain);
   window.show();
   if (o.inspect_grain >= 0) window.viewport().select_grain(o.inspect_grain);
   if (o.presentation) window.set_presentation(true);

@@ -1,11 +1,14 @@
 #include "sim_worker.h"
 
+#include "pillar/run_plan.h"
+
 #include <chrono>
 #include <cmath>
 #include <thread>
 
 #include "pillar/errors.h"
 #include "pillar/measure.h"
+#include "pillar/run_plan.h"
 #include "headless_renderer.h"
 #include "mp4_writer.h"
 #include "pillar/trajectory.h"
@@ -79,6 +82,12 @@ SimWorker::~SimWorker() {
 pillar::Params SimWorker::params() const {
   std::lock_guard<std::mutex> lock(params_mutex_);
   return params_;
+}
+
+std::int64_t SimWorker::steps_to_pause_strain() const {
+  const double strain = pause_strain_;
+  if (!(strain > 0)) return -1;  // never
+  return pillar::RunPlan::steps_for_strain(world_->params(), world_->height0_m(), strain);
 }
 
 void SimWorker::start_run(const pillar::Params& p) {
@@ -419,6 +428,7 @@ void SimWorker::apply(Command& c) {
     }
   } catch (const pillar::BlowUpError& e) {
     playing_ = false;
+    emit playing_stopped();
     emit message(QString("stopped: ") + e.what());
   } catch (const std::exception& e) {
     emit message(QString("refused: ") + e.what());
@@ -558,7 +568,9 @@ void SimWorker::run() {
         const std::int64_t ring_every = std::max<std::int64_t>(1, interval_steps_ / (kRingSlots - 1));
         const std::int64_t to_ring = ring_every - world_->step_count() % ring_every;
         const std::int64_t to_frame = timeline_spacing_ - world_->step_count() % timeline_spacing_;
-        const std::int64_t n = std::min({slice, to_ring, to_frame});
+        const std::int64_t pause_step = steps_to_pause_strain();
+        const std::int64_t to_pause = pause_step > world_->step_count() ? pause_step - world_->step_count() : slice;
+        const std::int64_t n = std::min({slice, to_ring, to_frame, to_pause});
         world_->advance(n);
         const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
         steps_per_second_ = seconds > 0 ? 0.9 * steps_per_second_ + 0.1 * (n / seconds) : steps_per_second_;
@@ -593,9 +605,16 @@ void SimWorker::run() {
           sample_step_ = steps_now;
           pending_.push_back({o.strain, o.stress_N_per_m / units.stress_N_per_m, o.bar_force_N / units.force_N, kappa, asleep});
         }
+        if (world_->step_count() == pause_step) {
+          playing_ = false;
+          emit playing_stopped();
+          emit message(QString("paused at strain %1, the pause strain (toolbar); Play goes on")
+                           .arg(world_->observe().strain, 0, 'f', 4));
+        }
         dirty = true;
       } catch (const pillar::BlowUpError& e) {
         playing_ = false;
+        emit playing_stopped();
         emit message(QString("stopped: ") + e.what());
       }
     } else {

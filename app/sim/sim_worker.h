@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "commands.h"
+#include "pause_strain.h"
 #include "pillar/packing.h"
 #include "pillar/world.h"
 #include "snapshot.h"
@@ -39,6 +40,10 @@ class SimWorker : public QThread {
   // Thread-safe, from any thread.
   void post(Command c) { commands_.push(std::move(c)); }
   void set_playing(bool on) { playing_ = on; }
+  // Play pauses by itself when the strain reaches this (exactly: at its step), once per
+  // crossing; playing on from there goes past it. 0: never. The study compresses to 0.2.
+  void set_pause_strain(double strain) { pause_strain_ = strain; }
+  double pause_strain() const { return pause_strain_; }
   bool playing() const { return playing_; }
   void request_stop() { stop_ = true; }
   void cancel_export() { cancel_export_ = true; }
@@ -57,6 +62,7 @@ class SimWorker : public QThread {
   // fraction 1.0 ends a packing: status kPackingReady if it made one, anything else if not.
   void packing_progress(double fraction, QString status);
   void message(QString text);                          // errors and warnings, for the status bar
+  void playing_stopped();                              // the worker paused play (pause strain, blow-up)
   void snapshot_published();                           // coalesced by the GUI
   void timeline_changed(QVector<double> strains);      // recorded frames (their strains)
   void shown_frame_changed(int index);                 // -1: live
@@ -78,6 +84,8 @@ class SimWorker : public QThread {
  private:
   void apply(Command& c);
   void start_run(const pillar::Params& p);
+  // The step at which the pause strain is reached in the current run; -1: no pause strain.
+  std::int64_t steps_to_pause_strain() const;
   void publish();
   void publish_recorded(int index);
   void record_frame();
@@ -111,6 +119,7 @@ class SimWorker : public QThread {
   void emit_undo_state();
 
   std::atomic<bool> playing_{false}, stop_{false}, cancel_export_{false}, cancel_packing_{false};
+  std::atomic<double> pause_strain_{kDefaultPauseStrain};
   std::atomic<std::uint64_t> applied_{0};
   CommandQueue commands_;
   TripleBuffer<Snapshot> snapshots_;

@@ -49,6 +49,7 @@ void add_launch_options(QCommandLineParser& parser) {
       {"presentation", "start in presentation mode (full screen, view and curve side by side)"},
       {"screenshot", "grab the window to FILE once --after-steps steps have run, then quit", "FILE"},
       {"after-steps", "steps before the screenshot (a whole number from 0)", "K", "300"},
+      {"pause-at", "Play pauses at this strain (0: never; the default is the study's end)", "E", QString::number(sim::kDefaultPauseStrain)},
       {"check-display", "only say whether a window can open here: exit 0 if so, else why (exit 2)"},
   });
 }
@@ -103,6 +104,10 @@ std::variant<LaunchOptions, QString> read_launch_options(const QCommandLineParse
   o.screenshot_after_steps = long(*after);
   o.screenshot_file = parser.value("screenshot");
   if (parser.isSet("screenshot") && o.screenshot_file.isEmpty()) return QString("--screenshot needs a file name (e.g. view.png)");
+  const auto pause = real_number(parser.value("pause-at"));
+  if (!pause || *pause < 0 || *pause > sim::kMaxPauseStrain)
+    return not_a_number("pause-at", parser.value("pause-at"), QString("a strain from 0 (never) to %1").arg(sim::kMaxPauseStrain));
+  o.pause_strain = (o.screenshot_file.isEmpty() || parser.isSet("pause-at")) ? *pause : 0.0;
   o.play = parser.isSet("play");
   o.presentation = parser.isSet("presentation");
   return o;

@@ -6,6 +6,7 @@
 #include <optional>
 #include <variant>
 
+#include "pause_strain.h"
 #include "pillar/params.h"
 #include "scene_builder.h"
 
@@ -20,6 +21,8 @@ struct LaunchOptions {
   int inspect_grain = -1;  // -1: none selected
   QString screenshot_file;  // empty: no screenshot
   long screenshot_after_steps = 300;
+  // Play pauses at this strain (0: never); --screenshot alone means never, so that its steps run.
+  double pause_strain = sim::kDefaultPauseStrain;
 };
 
 // Declares every option (and --help) on `parser`.

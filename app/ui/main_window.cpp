@@ -9,6 +9,7 @@
 #include <QDockWidget>
 #include <QFileDialog>
 #include <QInputDialog>
+#include <QDoubleSpinBox>
 #include <QDoubleValidator>
 #include <QLabel>
 #include <QLineEdit>
@@ -121,9 +122,9 @@ MainWindow::MainWindow(const pillar::Params& initial, QWidget* parent) : QMainWi
       viewport_->set_placeholder("No pillar: the packing did not finish (the status bar says why).\n"
                                  "Apply and restart (Parameters panel) packs again; File > Open trajectory opens a run.");
   });
+  connect(worker_, &sim::SimWorker::playing_stopped, this, [this] { play_->setChecked(false); });
   connect(worker_, &sim::SimWorker::message, this, [this](const QString& m) {
     statusBar()->showMessage(m, 15000);
-    if (m.startsWith("stopped")) play_->setChecked(false);
   });
   // One coalesced repaint at a time, however fast snapshots arrive.
   connect(worker_, &sim::SimWorker::snapshot_published, this, [this] {
@@ -194,6 +195,8 @@ MainWindow::~MainWindow() {
   worker_->wait();
 }
 
+void MainWindow::set_pause_strain(double strain) { pause_at_->setValue(strain); }
+
 void MainWindow::build_toolbar() {
   QToolBar* bar = addToolBar("Simulation");
   bar->setObjectName("simulation");
@@ -214,6 +217,17 @@ void MainWindow::build_toolbar() {
   QAction* fit = bar->addAction("Fit", viewport_, &ViewportWidget::fit_view);
   fit->setShortcut(Qt::Key_F);
   fit->setToolTip("Fit the pillar into the view (F)");
+  bar->addWidget(new QLabel(" pause at ε "));
+  pause_at_ = new QDoubleSpinBox;
+  pause_at_->setRange(0, sim::kMaxPauseStrain);
+  pause_at_->setDecimals(3);
+  pause_at_->setSingleStep(0.05);
+  pause_at_->setSpecialValueText("never");  // shown at 0
+  pause_at_->setValue(sim::kDefaultPauseStrain);
+  pause_at_->setToolTip("Play pauses by itself when the strain reaches this (the study compresses to 0.2); "
+                        "Play again goes on past it. 0: never");
+  bar->addWidget(pause_at_);
+  connect(pause_at_, &QDoubleSpinBox::valueChanged, this, [this](double e) { worker_->set_pause_strain(e); });
   bar->addSeparator();
   field_box_ = new QComboBox;
   field_box_->addItems({"species", "speed |v| [v_c]", "J2 [v_c/R]", "D2min [R^2]", "F_n [m g mu]", "F_t [m g mu]", "substrate friction [m_i g mu]"});

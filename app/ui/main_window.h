@@ -9,6 +9,7 @@
 class QAction;
 class QCloseEvent;
 class QComboBox;
+class QDoubleSpinBox;
 class QCheckBox;
 class QLineEdit;
 class QLabel;
@@ -37,6 +38,7 @@ class MainWindow : public QMainWindow {
   ParameterPanel& parameters() { return *parameters_; }
   QAction& undo_action() { return *undo_; }  // Edit > Undo restart (Ctrl+Z)
   void set_field(render::Field f);
+  void set_pause_strain(double strain);  // the toolbar's "pause at"; 0: never
   bool export_view(const QString& path, int width, int height);  // PNG with colour and scale bar
   int timeline_frames() const { return int(timeline_strains_.size()); }
   void show_frame(int index);  // -1: live
@@ -68,6 +70,7 @@ class MainWindow : public QMainWindow {
   QTabWidget* panels_tabs_;
   QAction *play_, *presentation_, *undo_;
   QComboBox *field_box_, *colormap_box_;
+  QDoubleSpinBox* pause_at_;  // strain where Play pauses by itself
   QCheckBox *log_box_, *chains_box_, *fixed_box_;
   QLineEdit *range_lo_, *range_hi_;
   QLabel* status_;

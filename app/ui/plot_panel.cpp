@@ -97,9 +97,17 @@ void PlotPanel::swap_with_previous() {
   }
   std::swap(count_, previous_count_);
   clear_crossover();
+  fit_curves(false);
+}
+
+void PlotPanel::fit_curves(bool queued) {
   for (QCustomPlot* p : {stress_, force_, kappa_, asleep_}) p->rescaleAxes();
+  // One strain axis for the four curves (κ starts an interval late), so that they read
+  // against each other straight down the column.
+  for (QCustomPlot* p : {force_, kappa_, asleep_}) p->xAxis->setRange(stress_->xAxis->range());
   asleep_->yAxis->setRange(0, 1);
-  for (QCustomPlot* p : {stress_, force_, kappa_, asleep_}) p->replot();
+  for (QCustomPlot* p : {stress_, force_, kappa_, asleep_})
+    p->replot(queued ? QCustomPlot::rpQueuedReplot : QCustomPlot::rpRefreshHint);
 }
 
 void PlotPanel::clear_crossover() {
@@ -120,11 +128,7 @@ void PlotPanel::add(const QVector<sim::Sample>& samples) {
     current_->data()->clear();
     current_->addData(samples.back().strain, samples.back().stress_mgmu_per_D);
   }
-  for (QCustomPlot* p : {stress_, force_, kappa_, asleep_}) {
-    p->rescaleAxes();
-    p->replot(QCustomPlot::rpQueuedReplot);
-  }
-  asleep_->yAxis->setRange(0, 1);
+  fit_curves(true);
 }
 
 void PlotPanel::show_crossover(const sim::CrossoverResult& r) {

@@ -39,6 +39,9 @@ class PlotPanel : public QWidget {
   QCustomPlot *stress_, *force_, *kappa_, *asleep_, *crossover_;
   QCPGraph *stress_graph_, *current_, *force_graph_, *kappa_graph_, *asleep_graph_;
   void clear_crossover();  // its fit belongs to the run that was shown
+  // Fits the four curves' axes (one strain range for all) and repaints them (queued: at the
+  // next event loop pass, as live batches do).
+  void fit_curves(bool queued);
   QList<QCPGraph*> curves() const;
   QList<QSharedPointer<QCPGraphDataContainer>> previous_;  // one per curve, in curves() order
   int count_ = 0, previous_count_ = 0;

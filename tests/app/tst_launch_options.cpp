@@ -64,6 +64,17 @@ class TstLaunchOptions : public QObject {
     QCOMPARE(o.panel, QString("plots"));
     QCOMPARE(o.inspect_grain, -1);
     QVERIFY(o.screenshot_file.isEmpty() && !o.play && !o.presentation);
+    QCOMPARE(o.pause_strain, 0.2);  // the study's end
+  }
+
+  // A screenshot's steps must run: it pauses at no strain unless asked to.
+  void pauseStrainOfAScreenshot() {
+    const auto plain = read({"--screenshot", "a.png"});
+    const auto asked = read({"--screenshot", "a.png", "--pause-at", "0.05"});
+    const auto live = read({"--pause-at", "0"});
+    QCOMPARE(std::get<ui::LaunchOptions>(plain).pause_strain, 0.0);
+    QCOMPARE(std::get<ui::LaunchOptions>(asked).pause_strain, 0.05);
+    QCOMPARE(std::get<ui::LaunchOptions>(live).pause_strain, 0.0);
   }
 
   void goodValuesReachTheOptions() {
@@ -102,6 +113,8 @@ class TstLaunchOptions : public QObject {
     QTest::newRow("inspect past N") << QStringList{"--n", "100", "--inspect", "100"} << QStringList{"--inspect", "allowed: 0 to 99"};
     QTest::newRow("inspect text") << QStringList{"--inspect", "first"} << QStringList{"--inspect", "'first'"};
     QTest::newRow("after-steps negative") << QStringList{"--after-steps", "-5"} << QStringList{"--after-steps", "'-5'"};
+    QTest::newRow("pause-at past 0.9") << QStringList{"--pause-at", "1.5"} << QStringList{"--pause-at", "'1.5'", "0 (never) to 0.9"};
+    QTest::newRow("pause-at text") << QStringList{"--pause-at", "end"} << QStringList{"--pause-at", "'end'"};
     QTest::newRow("screenshot empty") << QStringList{"--screenshot", ""} << QStringList{"--screenshot", "file name"};
   }
   void badNumbersAreNamed() {

@@ -4,6 +4,7 @@
 #include <QSignalSpy>
 #include <QtTest>
 
+#include "pillar/run_plan.h"
 #include "pillar/trajectory.h"
 #include "sim_worker.h"
 
@@ -284,6 +285,35 @@ class TstSimWorker : public QObject {
     QTest::qWait(1000);
     w.request_stop();
     QVERIFY2(w.wait(10000), "the worker did not stop within 10 s during a packing");
+  }
+
+  // Play pauses by itself at the pause strain, on its very step, says so, and goes on past it
+  // when played again.
+  void playPausesAtThePauseStrain() {
+    sim::SimWorker w;
+    QSignalSpy messages(&w, &sim::SimWorker::message);
+    QSignalSpy stopped(&w, &sim::SimWorker::playing_stopped);
+    QSignalSpy reset(&w, &sim::SimWorker::run_reset);
+    w.set_pause_strain(0.004);
+    w.start();
+    w.post(sim::SetParams{small()});
+    QVERIFY(wait_for([&] { return w.commands_applied() == 1; }));
+    w.set_playing(true);
+    QVERIFY(wait_for([&] { return stopped.count() == 1; }));
+    QVERIFY(!w.playing());
+    QVERIFY(said(messages, "paused at strain 0.0040"));
+    QTest::qWait(300);  // nothing runs on
+    const std::int64_t at = latest_step(w);
+    const pillar::Params p = w.params();
+    // The very step of the run's own plan (H0 of the packing, v and dt of the run), not the end
+    // of a slice of up to 2^20 steps.
+    QCOMPARE(reset.count(), 1);
+    const double h0_m = reset.first().at(1).toDouble() * p.diameter_large_m;
+    QCOMPARE(at, pillar::RunPlan::steps_for_strain(p, h0_m, 0.004));
+    QVERIFY(std::abs(w.snapshots().front().strain - 0.004) < 1e-5);
+    w.set_playing(true);
+    QVERIFY(wait_for([&] { return latest_step(w) > at + 1000; }));
+    QCOMPARE(stopped.count(), 1);  // once per crossing
   }
 
   void thousandRapidCommandsNoDeadlock() {

@@ -207,6 +207,7 @@ void MainWindow::build_toolbar() {
   connect(play_, &QAction::toggled, this, [this](bool on) {
     worker_->set_playing(on);
     play_->setText(on ? "Pause" : "Play");
+    update_status();
   });
   QAction* step = bar->addAction("Step", this, &MainWindow::step_once);
   step->setShortcut(Qt::Key_S);
@@ -434,9 +435,9 @@ bool MainWindow::export_view(const QString& path, int width, int height) {
 void MainWindow::update_status() {
   const sim::Snapshot* s = viewport_->current();
   if (!s) return;
-  status_->setText(QString("step %1   strain %2   stress %3 m g mu/D   %4 steps/s")
-                       .arg(s->step).arg(s->strain, 0, 'f', 4).arg(s->stress_mgmu_per_D, 0, 'f', 2)
-                       .arg(s->steps_per_second, 0, 'f', 0));
+  const QString pace = play_->isChecked() ? QString("%1 steps/s").arg(s->steps_per_second, 0, 'f', 0) : QString("paused");
+  status_->setText(QString("step %1   strain %2   stress %3 m g mu/D   %4")
+                       .arg(s->step).arg(s->strain, 0, 'f', 4).arg(s->stress_mgmu_per_D, 0, 'f', 2).arg(pace));
   const int g = viewport_->selected();
   inspector_->show_grain(s, g, field_box_->currentText(), g >= 0 && g < s->scene.size() ? s->scene.value[g] : NAN);
 }

@@ -53,6 +53,7 @@ add_executable(pillarlab-cli
   cli/report_command.cpp
   cli/render_command.cpp
   cli/run_movie.cpp
+  cli/stop_signals.cpp
 )
 target_include_directories(pillarlab-cli PRIVATE cli)
 target_link_libraries(pillarlab-cli PRIVATE pillar_engine pillar_report pillar_render)

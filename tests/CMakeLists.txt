@@ -45,6 +45,10 @@ pillar_add_test(tst_packing_large slow)
 pillar_add_test(tst_crash_safety slow)
 target_link_libraries(tst_trajectory PRIVATE hdf5::hdf5)  # writes foreign and damaged files
 add_dependencies(tst_cli pillarlab-cli)
+# tst_cli reads movies back (mp4_frames.h), as a player would.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TEST_FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)
+target_link_libraries(tst_cli PRIVATE PkgConfig::TEST_FFMPEG)
 add_dependencies(tst_analysis_cli pillarlab-cli)
 target_link_libraries(tst_analysis_cli PRIVATE hdf5::hdf5 Qt6::Gui)
 add_dependencies(tst_crash_safety pillarlab-cli)

@@ -13,6 +13,7 @@
 #include "pillar/errors.h"
 #include "progress_bar.h"
 #include "scene_builder.h"
+#include "stop_signals.h"
 #include "trajectory_index.h"
 
 namespace cli {
@@ -89,7 +90,9 @@ int render_command(const std::vector<std::string>& words) {
   render::Camera2D camera;
   camera.fit(scene_at(last), width, height, 0.08);
   ProgressBar bar("rendering", !args.flag("quiet"));
-  for (std::int64_t k = 0; k <= last; ++k) {
+  install_stop_signals();  // Ctrl-C: the movie is closed with the frames so far, still playable
+  std::int64_t rendered = 0;
+  for (std::int64_t k = 0; k <= last && !stop_requested(); ++k, ++rendered) {
     const QString caption = QString("strain %1").arg(index.strain_of(k), 0, 'f', 4);
     const QImage image = renderer.render(scene_at(k), colours, caption, args.flag("chains"), &camera);
     if (!dir.isEmpty()) {
@@ -100,6 +103,12 @@ int render_command(const std::vector<std::string>& words) {
     bar.update(double(k + 1), double(last + 1));
   }
   if (movie) movie->finish();
+  if (stop_requested()) {
+    bar.finish();
+    std::cerr << "interrupted after " << rendered << " of " << last + 1 << " frames"
+              << (movie ? "; the movie '" + *args.get("movie") + "' holds them and plays" : std::string()) << "\n";
+    return 130;
+  }
   bar.finish(args.flag("quiet") ? "" : "rendered " + std::to_string(last + 1) + " frames");
   return 0;
 }

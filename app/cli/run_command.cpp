@@ -1,7 +1,6 @@
 // `run`, `resume` and `pack`: generate or load a packing, compress it, write the trajectory and
 // the stress-strain table, with a progress bar. SIGINT/SIGTERM/SIGHUP stop between steps: the
 // current state is written as a last frame, so the file stays complete and resumable.
-#include <csignal>
 #include <fstream>
 #include <cstdio>
 #include <filesystem>
@@ -20,6 +19,7 @@
 #include "pillar/world.h"
 #include "stress_table.h"
 #include "run_movie.h"
+#include "stop_signals.h"
 
 namespace cli {
 
@@ -30,15 +30,6 @@ namespace {
 void keep_existing(const std::string& path, const Args& args, const std::string& instead) {
   if (args.flag("overwrite") || !std::filesystem::exists(path)) return;
   throw UsageError("'" + path + "' exists; pass --overwrite to replace it" + instead);
-}
-
-volatile std::sig_atomic_t g_stop = 0;
-extern "C" void on_signal(int) { g_stop = 1; }
-
-void install_signal_handlers() {
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  std::signal(SIGHUP, on_signal);
 }
 
 std::string strain_text(double e) {
@@ -76,14 +67,14 @@ pillar::Packing make_packing(const pillar::Params& p, bool quiet, int threads, b
 // Steps the world to plan.end_step, writing frames and samples when due. Returns the exit code.
 int drive(pillar::World& world, pillar::TrajectoryWriter& out, StressTable& table,
           const pillar::RunPlan& plan, double target_strain, bool quiet, RunMovie* movie = nullptr) {
-  install_signal_handlers();
+  install_stop_signals();
   ProgressBar bar("compressing", !quiet);
   const std::int64_t first = world.step_count();
   try {
-    while (world.step_count() < plan.end_step && !g_stop) {
+    while (world.step_count() < plan.end_step && !stop_requested()) {
       const std::int64_t next = plan.next_event(world.step_count());
       // Slices of at most 2000 steps keep the progress bar and Ctrl-C responsive.
-      while (world.step_count() < next && !g_stop) {
+      while (world.step_count() < next && !stop_requested()) {
         world.advance(std::min<std::int64_t>(2000, next - world.step_count()));
         bar.update(double(world.step_count() - first), double(plan.end_step - first),
                    strain_text(world.strain()));
@@ -107,7 +98,7 @@ int drive(pillar::World& world, pillar::TrajectoryWriter& out, StressTable& tabl
               << out.frame_count() << " frames written before the instability.\n";
     return 3;
   }
-  if (g_stop) {
+  if (stop_requested()) {
     world.check_health();
     const pillar::Observables o = world.observe();
     out.write_sample(o);

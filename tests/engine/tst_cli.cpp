@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "cli_runner.h"
+#include "mp4_frames.h"
 #include "pillar/trajectory.h"
 
 namespace {
@@ -82,6 +83,34 @@ class TstCli : public QObject {
     CliResult r = run_cli({"resume", path("int.h5"), "--strain", "0.008", "--quiet"});
     QVERIFY2(r.exit_code == 0, qPrintable(r.err));
     expect_same_last_frame(path("ref.h5").toStdString(), path("int.h5").toStdString());
+  }
+
+  // Ctrl-C (or kill) during a movie: the frames so far are a movie that plays, and it says so.
+  void interruptedRenderKeepsAPlayableMovie() {
+    CliResult r = run_cli(QStringList(small_run) << "--packing" << path("pack.h5") << "--strain" << "0.05"
+                                                 << "--every" << "0.0005" << "--out" << path("movie_src.h5"));
+    QVERIFY2(r.exit_code == 0, qPrintable(r.err));
+    const int frames = pillar::TrajectoryReader(path("movie_src.h5").toStdString()).frame_count();
+    const QStringList render{"render", path("movie_src.h5"), "--field", "species", "--quiet"};
+    CliResult whole = run_cli(QStringList(render) << "--width" << "320" << "--height" << "240" << "--movie" << path("whole.mp4"));
+    QVERIFY2(whole.exit_code == 0, qPrintable(whole.err));
+    QCOMPARE(mp4_video_frames(path("whole.mp4")), frames);  // the reader counts what was written
+
+    QProcess p;
+    p.start(cli_path(), QStringList(render) << "--movie" << path("cut.mp4") << "--frames" << path("cut_frames"));
+    QVERIFY(p.waitForStarted());
+    QVERIFY(QTest::qWaitFor([&] { return QDir(path("cut_frames")).entryList({"*.png"}).size() >= 3; }, 120000));
+    QVERIFY2(p.state() == QProcess::Running, "the render finished before it could be interrupted");
+    ::kill(pid_t(p.processId()), SIGINT);
+    QVERIFY(p.waitForFinished(60000));
+    QCOMPARE(p.exitCode(), 130);
+    const QString said = p.readAllStandardError();
+    const QRegularExpressionMatch m = QRegularExpression("interrupted after (\\d+) of (\\d+) frames; the movie").match(said);
+    QVERIFY2(m.hasMatch(), qPrintable(said));
+    const int kept = m.captured(1).toInt();
+    QVERIFY(kept >= 3 && kept < frames);
+    QCOMPARE(m.captured(2).toInt(), frames);
+    QCOMPARE(mp4_video_frames(path("cut.mp4")), kept);
   }
 
   void badInputIsExplained_data() {

@@ -16,6 +16,7 @@ add_library(pillar_engine STATIC
   src/world.cpp
   src/watchdog.cpp
   src/h5_file.cpp
+  src/file_lock.cpp
   src/trajectory_writer.cpp
   src/trajectory_reader.cpp
   src/packing_file.cpp

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "file_lock.h"
 #include "pillar/errors.h"
 
 namespace pillar::h5 {
@@ -43,6 +44,7 @@ void quiet() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 Handle open_file(const std::string& path, Mode mode) {
   quiet();
   namespace fs = std::filesystem;
+  if (mode != Mode::Read) refuse_if_open_elsewhere(path);  // before a truncation or an append
   if (mode == Mode::Create || mode == Mode::CreateLog) {
     hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
     // Create: the 1.8 file format, readable by every HDF5 reader (h5py, MDAnalysis, OVITO).

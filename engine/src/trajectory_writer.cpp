@@ -1,7 +1,9 @@
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "file_lock.h"
 #include "h5_file.h"
 #include "h5_params.h"
 #include "pillar/errors.h"
@@ -16,6 +18,9 @@ using h5::Handle;
 
 struct TrajectoryWriter::Impl {
   std::string path;
+  // Held once single-writer mode starts (HDF5 has then let go of its own lock, so that readers
+  // can open the file); declared before `file` so that it is released after the file is closed.
+  std::optional<WriterLock> lock;
   Handle file;
   std::vector<Handle> elements;  // value datasets, in layout::kElements order
   Handle frame_step, frame_time, bar_top, bar_bottom, contact_count, contact_pairs, contact_shear,
@@ -33,7 +38,7 @@ struct TrajectoryWriter::Impl {
   void start_swmr_once() {
     if (swmr_started) return;
     h5::flush(file);
-    h5::start_swmr_write(file);
+    if (h5::start_swmr_write(file)) lock.emplace(path);
     swmr_started = true;
   }
 

@@ -6,6 +6,7 @@
 
 #include "cli_runner.h"
 #include "mp4_frames.h"
+#include "pillar/errors.h"
 #include "pillar/trajectory.h"
 
 namespace {
@@ -111,6 +112,37 @@ class TstCli : public QObject {
     QVERIFY(kept >= 3 && kept < frames);
     QCOMPARE(m.captured(2).toInt(), frames);
     QCOMPARE(mp4_video_frames(path("cut.mp4")), kept);
+  }
+
+  // A run writing its trajectory in one process, and a second writer in another: `resume` and
+  // `run --overwrite` on it are refused with the reason while `analyze` reads it, and the run
+  // ends with every frame it meant to write.
+  void aLiveTrajectoryHasOneWriter() {
+    const QStringList args = {"run", "--n", "200", "--seed", "1", "--packing", path("pack.h5"), "--every",
+                              "0.0025", "--speedup", "1", "--strain", "0.02", "--quiet", "--out", path("live.h5")};
+    QProcess live;
+    live.start(cli_path(), args);
+    QVERIFY(live.waitForStarted());
+    QVERIFY(QTest::qWaitFor([&] {
+      try {
+        return pillar::TrajectoryReader(path("live.h5").toStdString()).frame_count() >= 1;
+      } catch (const pillar::FileError&) {
+        return false;  // not created yet
+      }
+    }, 120000));
+    QVERIFY2(live.state() == QProcess::Running, "the run ended before a second writer could try");
+    const CliResult resume = run_cli({"resume", path("live.h5"), "--strain", "0.01", "--quiet"});
+    const CliResult replace = run_cli(QStringList(small_run) << "--out" << path("live.h5") << "--overwrite");
+    const CliResult read = run_cli({"analyze", path("live.h5"), "--measure", "stress"});
+    QVERIFY2(live.state() == QProcess::Running, "the run ended while the others tried: they proved nothing");
+    QVERIFY(live.waitForFinished(600000));
+    QCOMPARE(live.exitCode(), 0);
+    for (const CliResult& r : {resume, replace}) {
+      QCOMPARE(r.exit_code, 1);
+      QVERIFY2(r.err.contains("is open in another program") && r.err.contains("nothing was changed"), qPrintable(r.err));
+    }
+    QVERIFY2(read.exit_code == 0, qPrintable(read.err));
+    QCOMPARE(pillar::TrajectoryReader(path("live.h5").toStdString()).frame_count(), std::int64_t(9));  // 0.02 / 0.0025 + 1
   }
 
   void badInputIsExplained_data() {

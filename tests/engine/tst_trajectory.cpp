@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <functional>
 #include <fstream>
 
 #include "pillar/errors.h"
@@ -73,6 +74,39 @@ class TstTrajectory : public QObject {
     pillar::TrajectoryReader in(file);
     QCOMPARE(in.frame_count(), std::int64_t(65));
     QCOMPARE(in.state(64).step, last.step + 1000);
+  }
+
+  // One writer per trajectory: while one writes (in single-writer mode, where HDF5 has let go
+  // of its own lock), an append or a new file over it is refused with the reason and changes
+  // nothing, and a reader still opens it; once the writer is gone, the append works.
+  void aSecondWriterIsRefusedWhileOneWrites() {
+    const pillar::Params p = scenes::fast_compression(200);
+    const std::string file = path("live.h5");
+    pillar::World w(p, scenes::pillar_packing(200, 1));
+    auto refusal = [&](const std::function<void()>& open_as_writer) {
+      try {
+        open_as_writer();
+      } catch (const pillar::FileError& e) {
+        return QString::fromStdString(e.what());
+      }
+      return QString();
+    };
+    {
+      pillar::TrajectoryWriter live(file, w);
+      for (int f = 0; f < 3; ++f) {
+        live.write_frame(w);
+        w.advance(100);
+      }
+      const QString appending = refusal([&] { pillar::TrajectoryWriter::append(file); });
+      const QString replacing = refusal([&] { pillar::TrajectoryWriter(file, w); });
+      QVERIFY2(appending.contains("is open in another program") && appending.contains("nothing was changed"), qPrintable(appending));
+      QVERIFY2(replacing.contains("is open in another program"), qPrintable(replacing));
+      QCOMPARE(pillar::TrajectoryReader(file).frame_count(), std::int64_t(3));  // readers still welcome
+      live.write_frame(w);  // and the writer goes on
+    }
+    QCOMPARE(pillar::TrajectoryReader(file).frame_count(), std::int64_t(4));
+    QVERIFY(refusal([&] { pillar::TrajectoryWriter::append(file).write_frame(w); }).isEmpty());
+    QCOMPARE(pillar::TrajectoryReader(file).frame_count(), std::int64_t(5));
   }
 
   void roundTripIsExact() {

@@ -32,9 +32,9 @@ bool try_lock(int fd, int kind) {
 WriterLock::WriterLock(const std::string& path) {
   fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd_ < 0) return;  // nothing to lock (the writer's own open would have failed first)
-  // A new writer's question (refuse_if_open_elsewhere) holds the lock for microseconds: wait it out.
   // Shared, as HDF5's readers lock (also in single-writer/multiple-reader mode): they still open
-  // the growing file, while a new writer's exclusive question is refused.
+  // the growing file, while a new writer's exclusive question is refused. That question holds
+  // its lock for microseconds: wait it out.
   for (int attempt = 0; attempt < 200; ++attempt) {
     if (try_lock(fd_, LOCK_SH)) return;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

@@ -49,7 +49,8 @@ void add_launch_options(QCommandLineParser& parser) {
       {"presentation", "start in presentation mode (full screen, view and curve side by side)"},
       {"screenshot", "grab the window to FILE once --after-steps steps have run, then quit", "FILE"},
       {"after-steps", "steps before the screenshot (a whole number from 0)", "K", "300"},
-      {"pause-at", "Play pauses at this strain (0: never; the default is the study's end)", "E", QString::number(sim::kDefaultPauseStrain)},
+      {"pause-at", QString("Play pauses at this strain (0: never; default %1, where the study stops)").arg(sim::kDefaultPauseStrain),
+       "E", QString::number(sim::kDefaultPauseStrain)},
       {"check-display", "only say whether a window can open here: exit 0 if so, else why (exit 2)"},
   });
 }

@@ -7,23 +7,27 @@
 #include <QComboBox>
 #include <QDir>
 #include <QDockWidget>
-#include <QFileDialog>
-#include <QInputDialog>
 #include <QDoubleSpinBox>
 #include <QDoubleValidator>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QInputDialog>
 #include <QLabel>
 #include <QLineEdit>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QMimeData>
 #include <QProgressBar>
 #include <QProgressDialog>
 #include <QPushButton>
 #include <QSlider>
-#include <QVBoxLayout>
 #include <QStatusBar>
 #include <QTabWidget>
 #include <QTimer>
 #include <QToolBar>
+#include <QVBoxLayout>
 #include <cmath>
 #include <utility>
 
@@ -41,6 +45,7 @@ namespace ui {
 MainWindow::MainWindow(const pillar::Params& initial, QWidget* parent) : QMainWindow(parent) {
   init_resources();
   setWindowTitle("PillarLab");
+  setAcceptDrops(true);  // a trajectory dropped on the window opens for playback
   resize(1280, 800);
   worker_ = new sim::SimWorker(this);
   viewport_ = new ViewportWidget(worker_->snapshots(), this);
@@ -197,6 +202,31 @@ MainWindow::~MainWindow() {
 
 void MainWindow::set_pause_strain(double strain) { pause_at_->setValue(strain); }
 
+void MainWindow::open_trajectory(const QString& path) {
+  statusBar()->showMessage("opening " + QFileInfo(path).fileName() + "...", 5000);
+  worker_->post(sim::OpenTrajectory{path.toStdString()});  // refused with the reason if it is not ours
+}
+
+namespace {
+// The one local .h5 file being dragged, or empty.
+QString dropped_trajectory(const QMimeData* mime) {
+  if (!mime || !mime->hasUrls() || mime->urls().size() != 1 || !mime->urls().front().isLocalFile()) return {};
+  const QString path = mime->urls().front().toLocalFile();
+  return path.endsWith(".h5", Qt::CaseInsensitive) ? path : QString();
+}
+}  // namespace
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+  if (!dropped_trajectory(event->mimeData()).isEmpty()) event->acceptProposedAction();
+}
+
+void MainWindow::dropEvent(QDropEvent* event) {
+  const QString path = dropped_trajectory(event->mimeData());
+  if (path.isEmpty()) return;
+  event->acceptProposedAction();
+  open_trajectory(path);
+}
+
 void MainWindow::build_toolbar() {
   QToolBar* bar = addToolBar("Simulation");
   bar->setObjectName("simulation");
@@ -287,7 +317,7 @@ void MainWindow::build_menus() {
   QMenu* file = menuBar()->addMenu("&File");
   file->addAction("Open trajectory...", QKeySequence::Open, this, [this] {
     const QString path = QFileDialog::getOpenFileName(this, "Open trajectory", QString(), "PillarLab trajectory (*.h5)");
-    if (!path.isEmpty()) worker_->post(sim::OpenTrajectory{path.toStdString()});
+    if (!path.isEmpty()) open_trajectory(path);
   });
   file->addAction("Save run as trajectory...", QKeySequence::Save, this, [this] {
     const QString path = QFileDialog::getSaveFileName(this, "Save run", "run.h5", "PillarLab trajectory (*.h5)");

@@ -8,6 +8,8 @@
 
 class QAction;
 class QCloseEvent;
+class QDragEnterEvent;
+class QDropEvent;
 class QComboBox;
 class QDoubleSpinBox;
 class QCheckBox;
@@ -42,6 +44,8 @@ class MainWindow : public QMainWindow {
   bool export_view(const QString& path, int width, int height);  // PNG with colour and scale bar
   int timeline_frames() const { return int(timeline_strains_.size()); }
   void show_frame(int index);  // -1: live
+  // Opens a trajectory for playback (File > Open, or a .h5 file dropped on the window).
+  void open_trajectory(const QString& path);
   // Closing with unsaved recorded frames asks to save them first (on by default; off for
   // --screenshot, which quits by itself).
   void set_prompt_on_close(bool on) { prompt_on_close_ = on; }
@@ -54,6 +58,8 @@ class MainWindow : public QMainWindow {
 
  protected:
   void closeEvent(QCloseEvent* event) override;
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
 
  private:
   void send_field();

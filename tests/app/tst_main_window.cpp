@@ -4,6 +4,7 @@
 #include <QLineEdit>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QMimeData>
 #include <QPushButton>
 #include <QStatusBar>
 #include <QSurfaceFormat>
@@ -12,7 +13,9 @@
 
 #include "main_window.h"
 #include "parameter_panel.h"
+#include "pillar/packing.h"
 #include "pillar/trajectory.h"
+#include "pillar/world.h"
 #include "plot_panel.h"
 
 namespace {
@@ -179,6 +182,42 @@ class TstMainWindow : public QObject {
     QVERIFY(w.viewport().placeholder().contains("Apply and restart"));
     QVERIFY(!cancel->isVisible());
     QVERIFY(!w.viewport().current());
+  }
+
+  // A trajectory dragged from a file manager onto the window opens for playback with every
+  // frame; anything else dragged (two files, a text file) is not taken.
+  void aDroppedTrajectoryOpens() {
+    const QString file = QDir::tempPath() + "/pillarlab_drop_test.h5";
+    {
+      pillar::Params p = small_run();
+      pillar::World world(p, pillar::generate_packing(pillar::packing_options_for(p), p.diameter_large_m));
+      pillar::TrajectoryWriter out(file.toStdString(), world);
+      for (int f = 0; f < 4; ++f) {
+        out.write_frame(world);
+        world.advance(200);
+      }
+    }
+    ui::MainWindow w(small_run());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(QTest::qWaitFor([&] { return w.viewport().current(); }, 60000));
+    auto drop = [&](const QList<QUrl>& urls) {
+      QMimeData mime;
+      mime.setUrls(urls);
+      const QPoint at = w.rect().center();
+      QDragEnterEvent enter(at, Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+      QApplication::sendEvent(&w, &enter);
+      if (!enter.isAccepted()) return false;
+      QDropEvent dropped(at, Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+      QApplication::sendEvent(&w, &dropped);
+      return dropped.isAccepted();
+    };
+    QVERIFY(w.acceptDrops());  // else the window system never offers the drop
+    QVERIFY(!drop({QUrl::fromLocalFile(file), QUrl::fromLocalFile(file)}));
+    QVERIFY(!drop({QUrl::fromLocalFile(QDir::tempPath() + "/notes.txt")}));
+    QVERIFY(drop({QUrl::fromLocalFile(file)}));
+    QVERIFY(QTest::qWaitFor([&] { return w.timeline_frames() == 4; }, 30000));
+    QFile::remove(file);
   }
 
   void presetsAreOffered() {

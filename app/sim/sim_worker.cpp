@@ -182,10 +182,11 @@ void SimWorker::save(const std::string& path) {
     pillar::TrajectoryWriter out(path, first);
     out.set_setting("frame_interval_steps", timeline_spacing_);
     out.set_setting("sample_interval_steps", timeline_spacing_);
-    for (const auto& st : timeline_) {
-      pillar::World w(st);
+    for (size_t k = 0; k < timeline_.size(); ++k) {
+      pillar::World w(timeline_[k]);
       out.write_sample(w.observe());
-      out.write_frame(st);
+      out.write_frame(timeline_[k]);
+      emit save_progress(double(k + 1) / double(timeline_.size()));  // at N = 64000, seconds per hundred frames
     }
     unsaved_frames_ = 0;
     emit unsaved_frames_changed(0);  // before saved(): a close waiting for the save finds nothing unsaved

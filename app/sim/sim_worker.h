@@ -67,6 +67,7 @@ class SimWorker : public QThread {
   void timeline_changed(QVector<double> strains);      // recorded frames (their strains)
   void shown_frame_changed(int index);                 // -1: live
   void saved(QString path, QString error);             // error empty on success
+  void save_progress(double fraction);                 // frames written / frames, while a save runs
   void movie_progress(double fraction);
   void crossover_ready(sim::CrossoverResult result);
   void movie_done(QString path, QString error);        // error empty on success

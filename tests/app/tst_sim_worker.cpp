@@ -128,11 +128,17 @@ class TstSimWorker : public QObject {
     }));
     // Save: a trajectory that opens, with every recorded frame, and that can be continued.
     const QString path = QDir::tempPath() + "/pillarlab_timeline_test.h5";
+    QSignalSpy save_progress(&w, &sim::SimWorker::save_progress);
     w.post(sim::SaveRun{path.toStdString()});
     QVERIFY(wait_for([&] { return !saved.isEmpty(); }));
     QVERIFY2(saved.last().at(1).toString().isEmpty(), qPrintable(saved.last().at(1).toString()));
     pillar::TrajectoryReader in(path.toStdString());
     QVERIFY(in.frame_count() >= strains.size());
+    // Its progress: one report per frame written, rising to 1.
+    QCOMPARE(save_progress.size(), int(in.frame_count()));
+    for (int k = 1; k < save_progress.size(); ++k)
+      QVERIFY(save_progress[k].at(0).toDouble() > save_progress[k - 1].at(0).toDouble());
+    QCOMPARE(save_progress.last().at(0).toDouble(), 1.0);
     pillar::World resumed(in.state(in.frame_count() - 1));
     resumed.advance(100);
     // The crossover from the timeline: a cloud, a fit, and a note of what is not yet available.

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <thread>
 
 #include "pillar/errors.h"
@@ -186,7 +187,7 @@ void SimWorker::save(const std::string& path) {
       pillar::World w(timeline_[k]);
       out.write_sample(w.observe());
       out.write_frame(timeline_[k]);
-      emit save_progress(double(k + 1) / double(timeline_.size()));  // at N = 64000, seconds per hundred frames
+      emit file_progress("saving the run", double(k + 1) / double(timeline_.size()));  // seconds per hundred frames at large N
     }
     unsaved_frames_ = 0;
     emit unsaved_frames_changed(0);  // before saved(): a close waiting for the save finds nothing unsaved
@@ -204,7 +205,11 @@ void SimWorker::open(const std::string& path) {
   const size_t budget = std::clamp<size_t>(size_t(4e8 / (200.0 * in.grain_count())), 20, 2000);
   const size_t stride = std::max<size_t>(1, (steps.size() + budget - 1) / budget);
   std::vector<pillar::WorldState> frames;
-  for (size_t k = 0; k < steps.size(); k += stride) frames.push_back(in.state(std::int64_t(k)));
+  const QString action = "opening " + QString::fromStdString(std::filesystem::path(path).filename().string());
+  for (size_t k = 0; k < steps.size(); k += stride) {
+    frames.push_back(in.state(std::int64_t(k)));
+    emit file_progress(action, std::min(1.0, double(k + stride) / double(steps.size())));
+  }
   auto world = std::make_unique<pillar::World>(frames.back());
   keep_as_previous();  // the file is read: the live run can go to the undo slot
   world_ = std::move(world);

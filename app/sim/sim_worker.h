@@ -67,7 +67,9 @@ class SimWorker : public QThread {
   void timeline_changed(QVector<double> strains);      // recorded frames (their strains)
   void shown_frame_changed(int index);                 // -1: live
   void saved(QString path, QString error);             // error empty on success
-  void save_progress(double fraction);                 // frames written / frames, while a save runs
+  // While a save or an open runs: what ("saving the run", "opening run.h5") and the fraction of
+  // its frames done; 1.0 when they are all written or read.
+  void file_progress(QString action, double fraction);
   void movie_progress(double fraction);
   void crossover_ready(sim::CrossoverResult result);
   void movie_done(QString path, QString error);        // error empty on success

@@ -175,10 +175,10 @@ MainWindow::MainWindow(const pillar::Params& initial, QWidget* parent) : QMainWi
   connect(plots_, &PlotPanel::crossover_requested, this, [this] { worker_->post(sim::ComputeCrossover{}); });
   connect(worker_, &sim::SimWorker::crossover_ready, plots_, &PlotPanel::show_crossover);
   connect(worker_, &sim::SimWorker::unsaved_frames_changed, this, [this](int n) { unsaved_frames_ = n; });
-  connect(worker_, &sim::SimWorker::save_progress, this, [this](double f) {
+  connect(worker_, &sim::SimWorker::file_progress, this, [this](const QString& action, double f) {
     progress_->setVisible(f < 1.0);
     progress_->setValue(int(100 * f));
-    status_->setText(f < 1.0 ? QString("saving the run: %1 %").arg(int(100 * f)) : QString());
+    status_->setText(f < 1.0 ? QString("%1: %2 %").arg(action).arg(int(100 * f)) : QString());
   });
   connect(worker_, &sim::SimWorker::saved, this, [this](const QString& path, const QString& error) {
     progress_->setVisible(false);  // also when it failed midway

@@ -128,17 +128,18 @@ class TstSimWorker : public QObject {
     }));
     // Save: a trajectory that opens, with every recorded frame, and that can be continued.
     const QString path = QDir::tempPath() + "/pillarlab_timeline_test.h5";
-    QSignalSpy save_progress(&w, &sim::SimWorker::save_progress);
+    QSignalSpy file_progress(&w, &sim::SimWorker::file_progress);
     w.post(sim::SaveRun{path.toStdString()});
     QVERIFY(wait_for([&] { return !saved.isEmpty(); }));
     QVERIFY2(saved.last().at(1).toString().isEmpty(), qPrintable(saved.last().at(1).toString()));
     pillar::TrajectoryReader in(path.toStdString());
     QVERIFY(in.frame_count() >= strains.size());
     // Its progress: one report per frame written, rising to 1.
-    QCOMPARE(save_progress.size(), int(in.frame_count()));
-    for (int k = 1; k < save_progress.size(); ++k)
-      QVERIFY(save_progress[k].at(0).toDouble() > save_progress[k - 1].at(0).toDouble());
-    QCOMPARE(save_progress.last().at(0).toDouble(), 1.0);
+    QCOMPARE(file_progress.size(), int(in.frame_count()));
+    for (int k = 1; k < file_progress.size(); ++k)
+      QVERIFY(file_progress[k].at(1).toDouble() > file_progress[k - 1].at(1).toDouble());
+    QCOMPARE(file_progress.last().at(0).toString(), QString("saving the run"));
+    QCOMPARE(file_progress.last().at(1).toDouble(), 1.0);
     pillar::World resumed(in.state(in.frame_count() - 1));
     resumed.advance(100);
     // The crossover from the timeline: a cloud, a fit, and a note of what is not yet available.
@@ -158,8 +159,12 @@ class TstSimWorker : public QObject {
     // Open it again: playback, no stepping.
     QSignalSpy shown(&w, &sim::SimWorker::shown_frame_changed);
     QSignalSpy samples(&w, &sim::SimWorker::samples_ready);
+    file_progress.clear();
     w.post(sim::OpenTrajectory{path.toStdString()});
     QVERIFY(wait_for([&] { return !shown.isEmpty() && shown.last().at(0).toInt() == 0; }));
+    QCOMPARE(file_progress.size(), int(in.frame_count()));  // the open's progress too, per frame read
+    QCOMPARE(file_progress.last().at(0).toString(), QString("opening pillarlab_timeline_test.h5"));
+    QCOMPARE(file_progress.last().at(1).toDouble(), 1.0);
     // kappa is recomputed from the file's frames: one value per later frame. (Not bounded by 1 in a
     // transient: the substrate can dissipate stored elastic energy faster than the bar works.)
     QVERIFY(!samples.isEmpty());

@@ -17,6 +17,8 @@
 
 #include "launch_options.h"
 #include "main_window.h"
+#include "pillar/errors.h"
+#include "pillar/trajectory.h"
 #include "work_precision_table.h"
 
 namespace {
@@ -97,19 +99,29 @@ int main(int argc, char** argv) {
     return 2;
   }
   const ui::LaunchOptions& o = std::get<ui::LaunchOptions>(read);
-  ui::MainWindow window(o.params);
+  if (!o.trajectory.isEmpty()) {
+    // Said here, with the reader's reason, rather than after a window has opened on nothing.
+    try {
+      if (pillar::TrajectoryReader(o.trajectory.toStdString()).frame_count() == 0)
+        throw pillar::FileError("'" + o.trajectory.toStdString() + "' has no complete frame");
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "pillarlab: %s\n", e.what());
+      return 2;
+    }
+  }
+  const bool play = o.play || !o.screenshot_file.isEmpty();  // a screenshot's steps must run
+  ui::MainWindow window(o.params, o.trajectory, play);
   window.set_field(o.field);
   window.set_pause_strain(o.pause_strain);
   window.show();
   if (o.inspect_grain >= 0) window.viewport().select_grain(o.inspect_grain);
   if (o.presentation) window.set_presentation(true);
   window.show_panel(o.panel);
-  if (o.play) window.toggle_play();
+  if (play && o.trajectory.isEmpty()) window.toggle_play();  // (an opened file plays once it is read)
   if (!o.screenshot_file.isEmpty()) {
     const QString file = o.screenshot_file;
     const long steps = o.screenshot_after_steps;
     window.set_prompt_on_close(false);  // it quits by itself once the picture is taken
-    if (!o.play) window.toggle_play();
     auto* poll = new QTimer(&window);
     QObject::connect(poll, &QTimer::timeout, &window, [&window, file, steps, poll] {
       if (!window.viewport().gl_error().isEmpty()) {  // no frame will ever be drawn: say why, do not wait
@@ -120,7 +132,9 @@ int main(int argc, char** argv) {
         return;
       }
       const sim::Snapshot* s = window.viewport().current();
-      if (!s || s->step < steps) return;
+      // Taken at the step, or where play stopped short of it (the end of a file's playback, the
+      // pause strain, the watchdog).
+      if (!s || (s->step < steps && window.worker().playing())) return;
       poll->stop();
       QTimer::singleShot(300, &window, [&window, file] {  // one more repaint with the newest frame
         if (!window.grab().save(file)) std::fprintf(stderr, "pillarlab: cannot write the screenshot %s\n", qPrintable(file));

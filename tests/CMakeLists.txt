@@ -108,6 +108,10 @@ set_tests_properties(gui_help_without_display PROPERTIES LABELS fast TIMEOUT 60
 add_test(NAME gui_with_stale_display_message COMMAND env -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM DISPLAY=:4719 $<TARGET_FILE:pillarlab>)
 set_tests_properties(gui_with_stale_display_message PROPERTIES LABELS fast TIMEOUT 60
   PASS_REGULAR_EXPRESSION "DISPLAY is ':4719', but no X server answers there.*--headless run")
+# `pillarlab missing.h5`: refused before a window opens, with the reader's reason.
+add_test(NAME gui_missing_trajectory COMMAND ${XVFB_RUN} -a $<TARGET_FILE:pillarlab> ${CMAKE_CURRENT_BINARY_DIR}/no_such_run.h5)
+set_tests_properties(gui_missing_trajectory PROPERTIES LABELS fast TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "pillarlab: file '.*no_such_run.h5' does not exist")
 # `pillarlab --check-display` (pillarlab.sh run asks it to pick the GUI or the headless job).
 add_test(NAME gui_check_display COMMAND ${XVFB_RUN} -a $<TARGET_FILE:pillarlab> --check-display)
 add_test(NAME gui_check_display_stale COMMAND env -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM DISPLAY=:4719 $<TARGET_FILE:pillarlab> --check-display)

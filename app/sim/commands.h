@@ -33,7 +33,8 @@ struct SaveRun {
   std::string path;  // writes the timeline as an HDF5 trajectory (resumable with the CLI)
 };
 struct OpenTrajectory {
-  std::string path;  // plays a saved trajectory back instead of simulating
+  std::string path;   // plays a saved trajectory back instead of simulating
+  bool play = false;  // start walking its frames at once (else it opens paused on frame 0)
 };
 struct ExportMovie {
   std::string path;  // MP4 of the timeline in the current field, rendered offscreen (OSMesa)

@@ -113,7 +113,7 @@ void SimWorker::start_run(const pillar::Params& p) {
       emit packing_progress(1.0, "no new packing");  // the progress bar goes, whatever stopped it
       throw;
     }
-    emit packing_progress(1.0, kPackingReady);
+    emit packing_progress(1.0, "packing ready");
   } else {
     packing = packing_;
   }
@@ -197,7 +197,7 @@ void SimWorker::save(const std::string& path) {
   }
 }
 
-void SimWorker::open(const std::string& path) {
+void SimWorker::open(const std::string& path, bool play) {
   pillar::TrajectoryReader in(path);  // throws FileError with the reason; the live run stays
   if (in.frame_count() == 0) throw pillar::FileError("'" + path + "' has no complete frame");
   const auto steps = in.frame_steps();
@@ -222,7 +222,8 @@ void SimWorker::open(const std::string& path) {
   timeline_ = std::move(frames);
   timeline_spacing_ = spacing * std::int64_t(stride);
   playback_ = true;
-  playing_ = false;
+  const bool was_playing = playing_.exchange(play);
+  if (was_playing && !play) emit playing_stopped();  // the Play button follows
   shown_ = 0;
   emit run_reset(world_->width0_m() / params_.diameter_large_m, world_->height0_m() / params_.diameter_large_m);
   const pillar::StudyUnits units(params_);
@@ -412,7 +413,7 @@ void SimWorker::apply(Command& c) {
       return;
     }
     if (auto* open_cmd = std::get_if<OpenTrajectory>(&c)) {
-      open(open_cmd->path);
+      open(open_cmd->path, open_cmd->play);
       ++applied_;
       return;
     }
@@ -438,6 +439,7 @@ void SimWorker::apply(Command& c) {
     emit message(QString("stopped: ") + e.what());
   } catch (const std::exception& e) {
     emit message(QString("refused: ") + e.what());
+    if (!world_) emit no_run(QString::fromUtf8(e.what()));  // e.g. the first packing cancelled
   }
   ++applied_;
 }
@@ -561,8 +563,12 @@ void SimWorker::run() {
         shown_ = -1;
         emit shown_frame_changed(-1);
       } else {
-        if (shown_ + 1 < int(timeline_.size())) ++shown_;
-        else playing_ = false;
+        if (shown_ + 1 < int(timeline_.size())) {
+          ++shown_;
+        } else {
+          playing_ = false;  // the last frame: the Play button follows
+          emit playing_stopped();
+        }
         emit shown_frame_changed(shown_);
         QThread::msleep(40);
       }

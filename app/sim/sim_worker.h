@@ -53,14 +53,13 @@ class SimWorker : public QThread {
   std::uint64_t commands_applied() const { return applied_; }
   pillar::Params params() const;  // the parameters of the current run (copy, locked)
 
- public:
-  static constexpr const char* kPackingReady = "packing ready";
-
  signals:
   void samples_ready(QVector<sim::Sample> samples);  // batched, in order, nothing dropped
   void run_reset(double width0_D, double height0_D);  // a new run started (plots clear)
-  // fraction 1.0 ends a packing: status kPackingReady if it made one, anything else if not.
-  void packing_progress(double fraction, QString status);
+  void packing_progress(double fraction, QString status);  // 1.0 ends it, made or not
+  // A command failed while there is no run at all (a first packing cancelled or refused, a
+  // first file that would not open): why, for the empty view.
+  void no_run(QString why);
   void message(QString text);                          // errors and warnings, for the status bar
   void playing_stopped();                              // the worker paused play (pause strain, blow-up)
   void snapshot_published();                           // coalesced by the GUI
@@ -94,7 +93,7 @@ class SimWorker : public QThread {
   void record_frame();
   void emit_timeline();
   void save(const std::string& path);
-  void open(const std::string& path);
+  void open(const std::string& path, bool play);
   void export_movie(const ExportMovie& m);
   void compute_crossover();
   void remember_positions();

@@ -37,6 +37,7 @@ void add_launch_options(QCommandLineParser& parser) {
   parser.setApplicationDescription("PillarLab: a granular pillar compressed by a bar, simulated and drawn live.\n"
                                    "`pillarlab --headless <command> ...` runs pillarlab-cli instead (no display).");
   parser.addHelpOption();
+  parser.addPositionalArgument("trajectory", "a trajectory (.h5) to open for playback instead of a new packing", "[run.h5]");
   parser.addOptions({
       {"n", QString("number of grains (%1 to %2; the study's pillar has 1000)").arg(pillar::kPackingMinGrains).arg(pillar::kPackingMaxGrains), "N", "1000"},
       {"seed", "packing seed (a whole number from 0)", "S", "1"},
@@ -109,6 +110,9 @@ std::variant<LaunchOptions, QString> read_launch_options(const QCommandLineParse
   if (!pause || *pause < 0 || *pause > sim::kMaxPauseStrain)
     return not_a_number("pause-at", parser.value("pause-at"), QString("a strain from 0 (never) to %1").arg(sim::kMaxPauseStrain));
   o.pause_strain = (o.screenshot_file.isEmpty() || parser.isSet("pause-at")) ? *pause : 0.0;
+  const QStringList files = parser.positionalArguments();
+  if (files.size() > 1) return QString("one trajectory at a time, got %1 files: %2").arg(files.size()).arg(files.join(", "));
+  if (!files.isEmpty()) o.trajectory = files.front();
   o.play = parser.isSet("play");
   o.presentation = parser.isSet("presentation");
   return o;

@@ -23,6 +23,9 @@ struct LaunchOptions {
   long screenshot_after_steps = 300;
   // Play pauses at this strain (0: never); --screenshot alone means never, so that its steps run.
   double pause_strain = sim::kDefaultPauseStrain;
+  // A trajectory named on the command line (`pillarlab run.h5`): opened for playback instead of
+  // a new packing. Empty: none.
+  QString trajectory;
 };
 
 // Declares every option (and --help) on `parser`.

@@ -42,7 +42,9 @@ static void init_resources() { Q_INIT_RESOURCE(resources); }
 
 namespace ui {
 
-MainWindow::MainWindow(const pillar::Params& initial, QWidget* parent) : QMainWindow(parent) {
+MainWindow::MainWindow(const pillar::Params& initial, const QString& trajectory, bool play_trajectory,
+                       QWidget* parent)
+    : QMainWindow(parent) {
   init_resources();
   setWindowTitle("PillarLab");
   setAcceptDrops(true);  // a trajectory dropped on the window opens for playback
@@ -118,14 +120,12 @@ MainWindow::MainWindow(const pillar::Params& initial, QWidget* parent) : QMainWi
     cancel_packing_->setVisible(f < 1.0);
     progress_->setValue(int(100 * f));
     status_->setText("packing: " + s);
-    // Seen only while no pillar is drawn: the first packing, or after one that did not finish.
-    if (f < 1.0)
-      viewport_->set_placeholder(QString("Generating the packing (%1 %): %2").arg(int(100 * f)).arg(s));
-    else if (s == sim::SimWorker::kPackingReady)
-      viewport_->set_placeholder({});
-    else
-      viewport_->set_placeholder("No pillar: the packing did not finish (the status bar says why).\n"
-                                 "Apply and restart (Parameters panel) packs again; File > Open trajectory opens a run.");
+    // Seen only while no pillar is drawn (the first packing).
+    viewport_->set_placeholder(f < 1.0 ? QString("Generating the packing (%1 %): %2").arg(int(100 * f)).arg(s) : QString());
+  });
+  connect(worker_, &sim::SimWorker::no_run, this, [this](const QString& why) {
+    viewport_->set_placeholder("No pillar: " + why + ".\n"
+                               "Apply and restart (Parameters panel) packs one; File > Open trajectory opens a run.");
   });
   connect(worker_, &sim::SimWorker::playing_stopped, this, [this] { play_->setChecked(false); });
   connect(worker_, &sim::SimWorker::message, this, [this](const QString& m) {
@@ -196,7 +196,12 @@ MainWindow::MainWindow(const pillar::Params& initial, QWidget* parent) : QMainWi
     worker_->post(sim::SetParams{p});
   });
   parameters_->show_params(initial);
-  worker_->post(sim::SetParams{initial});
+  if (trajectory.isEmpty()) {
+    worker_->post(sim::SetParams{initial});
+  } else {
+    viewport_->set_placeholder("Opening " + trajectory + "...");
+    open_trajectory(trajectory, play_trajectory);  // no packing is made for it
+  }
   send_field();
   worker_->start();
 }
@@ -208,9 +213,10 @@ MainWindow::~MainWindow() {
 
 void MainWindow::set_pause_strain(double strain) { pause_at_->setValue(strain); }
 
-void MainWindow::open_trajectory(const QString& path) {
+void MainWindow::open_trajectory(const QString& path, bool play) {
   statusBar()->showMessage("opening " + QFileInfo(path).fileName() + "...", 5000);
-  worker_->post(sim::OpenTrajectory{path.toStdString()});  // refused with the reason if it is not ours
+  play_->setChecked(play);
+  worker_->post(sim::OpenTrajectory{path.toStdString(), play});  // refused with the reason if it is not ours
 }
 
 namespace {

@@ -30,7 +30,10 @@ class InspectorPanel;
 class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
-  explicit MainWindow(const pillar::Params& initial, QWidget* parent = nullptr);
+  // Starts with a new packing for `initial`, or with `trajectory` opened for playback if given
+  // (playing at once if `play_trajectory`).
+  explicit MainWindow(const pillar::Params& initial, const QString& trajectory = {}, bool play_trajectory = false,
+                      QWidget* parent = nullptr);
   ~MainWindow() override;
   sim::SimWorker& worker() { return *worker_; }
   ViewportWidget& viewport() { return *viewport_; }
@@ -44,8 +47,9 @@ class MainWindow : public QMainWindow {
   bool export_view(const QString& path, int width, int height);  // PNG with colour and scale bar
   int timeline_frames() const { return int(timeline_strains_.size()); }
   void show_frame(int index);  // -1: live
-  // Opens a trajectory for playback (File > Open, or a .h5 file dropped on the window).
-  void open_trajectory(const QString& path);
+  // Opens a trajectory for playback (File > Open, or a .h5 file dropped on the window), paused
+  // on its first frame unless `play`.
+  void open_trajectory(const QString& path, bool play = false);
   // Closing with unsaved recorded frames asks to save them first (on by default; off for
   // --screenshot, which quits by itself).
   void set_prompt_on_close(bool on) { prompt_on_close_ = on; }

@@ -67,6 +67,14 @@ class TstLaunchOptions : public QObject {
     QCOMPARE(o.pause_strain, 0.2);  // the study's end
   }
 
+  // `pillarlab run.h5` names a trajectory to open; two are refused.
+  void aTrajectoryMayBeNamed() {
+    QCOMPARE(std::get<ui::LaunchOptions>(read({})).trajectory, QString());
+    QCOMPARE(std::get<ui::LaunchOptions>(read({"runs/a.h5", "--field", "j2"})).trajectory, QString("runs/a.h5"));
+    const QString two = refusal({"a.h5", "b.h5"});
+    QVERIFY2(two.contains("one trajectory at a time") && two.contains("a.h5, b.h5"), qPrintable(two));
+  }
+
   // A screenshot's steps must run: it pauses at no strain unless asked to.
   void pauseStrainOfAScreenshot() {
     const auto plain = read({"--screenshot", "a.png"});

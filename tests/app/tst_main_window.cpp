@@ -6,8 +6,10 @@
 #include <QMessageBox>
 #include <QMimeData>
 #include <QPushButton>
+#include <QSignalSpy>
 #include <QStatusBar>
 #include <QSurfaceFormat>
+#include <QToolBar>
 #include <QtTest>
 #include <set>
 
@@ -215,8 +217,41 @@ class TstMainWindow : public QObject {
     QVERIFY(w.acceptDrops());  // else the window system never offers the drop
     QVERIFY(!drop({QUrl::fromLocalFile(file), QUrl::fromLocalFile(file)}));
     QVERIFY(!drop({QUrl::fromLocalFile(QDir::tempPath() + "/notes.txt")}));
+    w.toggle_play();  // a live run playing: the file opens paused, and the Play button says so
     QVERIFY(drop({QUrl::fromLocalFile(file)}));
     QVERIFY(QTest::qWaitFor([&] { return w.timeline_frames() == 4; }, 30000));
+    QAction* play = nullptr;
+    for (QToolBar* bar : w.findChildren<QToolBar*>())
+      for (QAction* a : bar->actions())
+        if (a->isCheckable() && (a->text() == "Play" || a->text() == "Pause")) play = a;
+    QVERIFY(play);
+    QVERIFY(QTest::qWaitFor([&] { return !play->isChecked() && play->text() == "Play"; }, 5000));
+    QVERIFY(!w.worker().playing());
+    QFile::remove(file);
+  }
+
+  // `pillarlab run.h5`: the file opens for playback and no packing is made (N = 64000 here
+  // would take minutes).
+  void aTrajectoryNamedAtLaunchOpensWithoutAPacking() {
+    const QString file = QDir::tempPath() + "/pillarlab_launch_test.h5";
+    {
+      pillar::Params p = small_run();
+      pillar::World world(p, pillar::generate_packing(pillar::packing_options_for(p), p.diameter_large_m));
+      pillar::TrajectoryWriter out(file.toStdString(), world);
+      for (int f = 0; f < 3; ++f) {
+        out.write_frame(world);
+        world.advance(200);
+      }
+    }
+    pillar::Params unused;
+    unused.n_grains = 64000;
+    ui::MainWindow w(unused, file);
+    QSignalSpy packing(&w.worker(), &sim::SimWorker::packing_progress);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(QTest::qWaitFor([&] { return w.timeline_frames() == 3; }, 30000));
+    QVERIFY(packing.isEmpty());
+    QCOMPARE(w.worker().params().n_grains, 200);  // the file's
     QFile::remove(file);
   }
 

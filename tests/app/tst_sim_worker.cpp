@@ -195,6 +195,12 @@ class TstSimWorker : public QObject {
       latest_step(w);
       return std::abs(w.snapshots().front().strain - opened[shown_before]) < 1e-9 && w.snapshots().front().step != 20;
     }));
+    // Opened playing: it walks every frame, then stops by itself and says so.
+    QSignalSpy stopped(&w, &sim::SimWorker::playing_stopped);
+    w.post(sim::OpenTrajectory{path.toStdString(), true});
+    QVERIFY(wait_for([&] { return stopped.size() == 1; }));
+    QCOMPARE(shown.last().at(0).toInt(), int(in.frame_count()) - 1);
+    QVERIFY(!w.playing());
   }
 
   void openingAForeignFileKeepsTheRun() {

@@ -125,6 +125,8 @@ void SimWorker::start_run(const pillar::Params& p) {
     std::lock_guard<std::mutex> lock(params_mutex_);
     params_ = p;
   }
+  description_ = QString("N = %1, seed %2").arg(p.n_grains).arg(p.seed);
+  emit run_described(description_);
   interval_steps_ = std::max<std::int64_t>(8, std::llround(pillar::measure::interval_s(p, kIntervalTau) / p.dt_s));
   ring_x_.clear();
   ring_y_.clear();
@@ -205,7 +207,8 @@ void SimWorker::open(const std::string& path, bool play) {
   const size_t budget = std::clamp<size_t>(size_t(4e8 / (200.0 * in.grain_count())), 20, 2000);
   const size_t stride = std::max<size_t>(1, (steps.size() + budget - 1) / budget);
   std::vector<pillar::WorldState> frames;
-  const QString action = "opening " + QString::fromStdString(std::filesystem::path(path).filename().string());
+  const QString file_name = QString::fromStdString(std::filesystem::path(path).filename().string());
+  const QString action = "opening " + file_name;
   for (size_t k = 0; k < steps.size(); k += stride) {
     frames.push_back(in.state(std::int64_t(k)));
     emit file_progress(action, std::min(1.0, double(k + stride) / double(steps.size())));
@@ -221,6 +224,8 @@ void SimWorker::open(const std::string& path, bool play) {
   }
   timeline_ = std::move(frames);
   timeline_spacing_ = spacing * std::int64_t(stride);
+  description_ = file_name + QString(" (N = %1, playback)").arg(world_->size());
+  emit run_described(description_);
   playback_ = true;
   const bool was_playing = playing_.exchange(play);
   if (was_playing && !play) emit playing_stopped();  // the Play button follows
@@ -266,7 +271,9 @@ void SimWorker::swap_runs(RunRecord& other) {
   swap(shown_, other.shown);
   swap(playback_, other.playback);
   swap(unsaved_frames_, other.unsaved_frames);
+  swap(description_, other.description);
   emit unsaved_frames_changed(unsaved_frames_);
+  if (world_) emit run_described(description_);
 }
 
 void SimWorker::keep_as_previous() {
@@ -308,10 +315,7 @@ void SimWorker::emit_undo_state() {
     return;
   }
   const pillar::World& w = *other_run_->world;
-  const QString run = QString("%1N = %2 at strain %3")
-                          .arg(other_run_->playback ? "the opened trajectory, " : "")
-                          .arg(w.size())
-                          .arg(w.observe().strain, 0, 'f', 4);
+  const QString run = QString("%1, at strain %2").arg(other_run_->description).arg(w.observe().strain, 0, 'f', 4);
   emit undo_changed(other_is_newer_ ? "Redo restart (forward to " + run + ")" : "Undo restart (back to " + run + ")");
 }
 

@@ -76,6 +76,9 @@ class SimWorker : public QThread {
   // What SwapRuns would do now, e.g. "Undo restart (back to N = 1000 at strain 0.0240)"; empty:
   // nothing to undo.
   void undo_changed(QString action_text);
+  // What the run on screen is, for the window title: "N = 1000, seed 1", or the opened file's
+  // name; sent when a run starts, a file opens and an undo swaps them.
+  void run_described(QString description);
   // Frames the current run recorded after its first that no save has written (0 for a file
   // opened for playback): what quitting now would lose.
   void unsaved_frames_changed(int frames);
@@ -113,6 +116,7 @@ class SimWorker : public QThread {
     int shown = -1;
     bool playback = false;
     int unsaved_frames = 0;
+    QString description;
   };
   void swap_runs(RunRecord& other);
   void keep_as_previous();  // before a restart or open replaces the current run
@@ -122,6 +126,7 @@ class SimWorker : public QThread {
 
   std::atomic<bool> playing_{false}, stop_{false}, cancel_export_{false}, cancel_packing_{false};
   std::atomic<double> pause_strain_{kDefaultPauseStrain};
+  QString description_;  // of the current run (run_described)
   std::atomic<std::uint64_t> applied_{0};
   CommandQueue commands_;
   TripleBuffer<Snapshot> snapshots_;

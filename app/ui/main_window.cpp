@@ -128,6 +128,7 @@ MainWindow::MainWindow(const pillar::Params& initial, const QString& trajectory,
                                "Apply and restart (Parameters panel) packs one; File > Open trajectory opens a run.");
   });
   connect(worker_, &sim::SimWorker::playing_stopped, this, [this] { play_->setChecked(false); });
+  connect(worker_, &sim::SimWorker::run_described, this, [this](const QString& d) { setWindowTitle("PillarLab — " + d); });
   connect(worker_, &sim::SimWorker::message, this, [this](const QString& m) {
     statusBar()->showMessage(m, 15000);
   });

@@ -217,6 +217,7 @@ class TstMainWindow : public QObject {
     QVERIFY(w.acceptDrops());  // else the window system never offers the drop
     QVERIFY(!drop({QUrl::fromLocalFile(file), QUrl::fromLocalFile(file)}));
     QVERIFY(!drop({QUrl::fromLocalFile(QDir::tempPath() + "/notes.txt")}));
+    QVERIFY(QTest::qWaitFor([&] { return w.windowTitle() == "PillarLab — N = 200, seed 1"; }, 5000));
     w.toggle_play();  // a live run playing: the file opens paused, and the Play button says so
     QVERIFY(drop({QUrl::fromLocalFile(file)}));
     QVERIFY(QTest::qWaitFor([&] { return w.timeline_frames() == 4; }, 30000));
@@ -252,6 +253,7 @@ class TstMainWindow : public QObject {
     QVERIFY(QTest::qWaitFor([&] { return w.timeline_frames() == 3; }, 30000));
     QVERIFY(packing.isEmpty());
     QCOMPARE(w.worker().params().n_grains, 200);  // the file's
+    QCOMPARE(w.windowTitle(), QString("PillarLab — pillarlab_launch_test.h5 (N = 200, playback)"));
     QFile::remove(file);
   }
 

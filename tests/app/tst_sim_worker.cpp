@@ -234,7 +234,7 @@ class TstSimWorker : public QObject {
     QVERIFY(wait_for([&] { return w.commands_applied() == 4 && latest_step(w) == 0; }));
     QCOMPARE(w.params().mu_grain, 0.05);
     QVERIFY(wait_for([&] { return !undo.isEmpty(); }));
-    QVERIFY2(undo.last().at(0).toString().startsWith("Undo restart (back to N = 200 at strain"),
+    QVERIFY2(undo.last().at(0).toString().startsWith("Undo restart (back to N = 200, seed 1, at strain"),
              qPrintable(undo.last().at(0).toString()));
     w.set_playing(true);
     w.post(sim::SwapRuns{});

@@ -27,6 +27,16 @@ pillar::Params small_run() {
   p.bar_speedup = 100;
   return p;
 }
+// A trajectory of `frames` frames of the small run, 200 steps apart.
+void write_small_trajectory(const QString& file, int frames) {
+  const pillar::Params p = small_run();
+  pillar::World world(p, pillar::generate_packing(pillar::packing_options_for(p), p.diameter_large_m));
+  pillar::TrajectoryWriter out(file.toStdString(), world);
+  for (int f = 0; f < frames; ++f) {
+    out.write_frame(world);
+    world.advance(200);
+  }
+}
 // Calls `act` on the next modal dialog of type T once it is shown and its own event loop runs
 // (seen on two polls in a row: accepting it between show() and exec() would be lost).
 template <class T>
@@ -190,15 +200,7 @@ class TstMainWindow : public QObject {
   // frame; anything else dragged (two files, a text file) is not taken.
   void aDroppedTrajectoryOpens() {
     const QString file = QDir::tempPath() + "/pillarlab_drop_test.h5";
-    {
-      pillar::Params p = small_run();
-      pillar::World world(p, pillar::generate_packing(pillar::packing_options_for(p), p.diameter_large_m));
-      pillar::TrajectoryWriter out(file.toStdString(), world);
-      for (int f = 0; f < 4; ++f) {
-        out.write_frame(world);
-        world.advance(200);
-      }
-    }
+    write_small_trajectory(file, 4);
     ui::MainWindow w(small_run());
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
@@ -235,15 +237,7 @@ class TstMainWindow : public QObject {
   // would take minutes).
   void aTrajectoryNamedAtLaunchOpensWithoutAPacking() {
     const QString file = QDir::tempPath() + "/pillarlab_launch_test.h5";
-    {
-      pillar::Params p = small_run();
-      pillar::World world(p, pillar::generate_packing(pillar::packing_options_for(p), p.diameter_large_m));
-      pillar::TrajectoryWriter out(file.toStdString(), world);
-      for (int f = 0; f < 3; ++f) {
-        out.write_frame(world);
-        world.advance(200);
-      }
-    }
+    write_small_trajectory(file, 3);
     pillar::Params unused;
     unused.n_grains = 64000;
     ui::MainWindow w(unused, file);

@@ -35,7 +35,6 @@ are overlaid; grain maps, g(r), p(x/W) and the crossover come from the first run
 
 }  // namespace
 
-// QCustomPlot and QPainter need a QApplication; without a display it runs offscreen.
 namespace {
 // Qt's note that $XDG_RUNTIME_DIR is unset (as in root shells and CI) says nothing about the
 // command's work, yet it came first in every render and report; other messages pass.
@@ -46,6 +45,7 @@ void drop_runtime_dir_note(QtMsgType type, const QMessageLogContext& context, co
 }
 }  // namespace
 
+// QCustomPlot and QPainter need a QApplication; without a display it runs offscreen.
 void ensure_gui_application() {
   if (QCoreApplication::instance()) return;
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");

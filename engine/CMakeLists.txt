@@ -18,6 +18,7 @@ add_library(pillar_engine STATIC
   src/h5_file.cpp
   src/file_lock.cpp
   src/trajectory_writer.cpp
+  src/trajectory_replacement.cpp
   src/trajectory_reader.cpp
   src/packing_file.cpp
   src/preset.cpp

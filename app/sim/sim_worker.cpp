@@ -182,7 +182,8 @@ void SimWorker::save(const std::string& path) {
   }
   try {
     pillar::World first(timeline_.front());
-    pillar::TrajectoryWriter out(path, first);
+    pillar::TrajectoryReplacement replacement(path, first);  // an existing file stays until the new one is whole
+    pillar::TrajectoryWriter& out = replacement.writer();
     out.set_setting("frame_interval_steps", timeline_spacing_);
     out.set_setting("sample_interval_steps", timeline_spacing_);
     for (size_t k = 0; k < timeline_.size(); ++k) {
@@ -191,6 +192,7 @@ void SimWorker::save(const std::string& path) {
       out.write_frame(timeline_[k]);
       emit file_progress("saving the run", double(k + 1) / double(timeline_.size()));  // seconds per hundred frames at large N
     }
+    replacement.commit();
     unsaved_frames_ = 0;
     emit unsaved_frames_changed(0);  // before saved(): a close waiting for the save finds nothing unsaved
     emit saved(QString::fromStdString(path), "");

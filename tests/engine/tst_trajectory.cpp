@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <iterator>
 #include <fstream>
 
 #include "pillar/errors.h"
@@ -107,6 +108,52 @@ class TstTrajectory : public QObject {
     QCOMPARE(pillar::TrajectoryReader(file).frame_count(), std::int64_t(4));
     QVERIFY(refusal([&] { pillar::TrajectoryWriter::append(file).write_frame(w); }).isEmpty());
     QCOMPARE(pillar::TrajectoryReader(file).frame_count(), std::int64_t(5));
+  }
+
+  // The app's Save: an existing file changes only once the new one is whole; an abandoned save
+  // (an exception, a full disk) leaves it byte for byte and no partial file behind; a file a
+  // run is writing is refused.
+  void aReplacementChangesTheFileOnlyWhenWhole() {
+    const pillar::Params p = scenes::fast_compression(200);
+    pillar::World w(p, scenes::pillar_packing(200, 1));
+    const std::string file = path("kept.h5"), partial = file + ".partial";
+    auto bytes = [](const std::string& f) {
+      std::ifstream in(f, std::ios::binary);
+      return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    {
+      pillar::TrajectoryWriter original(file, w);
+      original.write_frame(w);
+      original.write_frame(w);
+    }
+    const std::string before = bytes(file);
+    {
+      pillar::TrajectoryReplacement abandoned(file, w);
+      abandoned.writer().write_frame(w);
+      QVERIFY(std::filesystem::exists(partial));
+      QVERIFY(bytes(file) == before);  // untouched while the new one is written
+    }
+    QVERIFY(!std::filesystem::exists(partial));
+    QVERIFY(bytes(file) == before);
+    {
+      pillar::TrajectoryReplacement saved(file, w);
+      for (int f = 0; f < 3; ++f) {
+        saved.writer().write_frame(w);
+        w.advance(50);
+      }
+      saved.commit();
+    }
+    QVERIFY(!std::filesystem::exists(partial));
+    QCOMPARE(pillar::TrajectoryReader(file).frame_count(), std::int64_t(3));
+    pillar::TrajectoryWriter live(path("being_written.h5"), w);
+    live.write_frame(w);
+    QString refused;
+    try {
+      pillar::TrajectoryReplacement over_a_live_run(path("being_written.h5"), w);
+    } catch (const pillar::FileError& e) {
+      refused = e.what();
+    }
+    QVERIFY2(refused.contains("is open in another program"), qPrintable(refused));
   }
 
   void roundTripIsExact() {

@@ -17,6 +17,7 @@
 #pragma once
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,23 @@ class TrajectoryWriter {
   TrajectoryWriter();
   struct Impl;
   std::unique_ptr<Impl> impl_;
+};
+
+// A trajectory written whole that replaces `path` only once it is complete (the app's Save of
+// its timeline): written to `path` + ".partial", renamed over `path` by commit(). Without a
+// commit (an exception, a full disk) the partial file is removed and `path` is as it was.
+// A `path` that another program has open (a run writing it) is refused before anything is written.
+class TrajectoryReplacement {
+ public:
+  TrajectoryReplacement(const std::string& path, const World& first);
+  ~TrajectoryReplacement();
+  TrajectoryWriter& writer() { return *writer_; }
+  void commit();
+
+ private:
+  std::string path_, partial_;
+  std::optional<TrajectoryWriter> writer_;
+  bool committed_ = false;
 };
 
 class TrajectoryReader {

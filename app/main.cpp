@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 #include <filesystem>
+#include <initializer_list>
 #include <variant>
 #include <unistd.h>
 
@@ -34,38 +35,25 @@ int exec_headless(int argc, char** argv) {
   return 1;
 }
 
-// Whether -platform (Qt's own option, taken by QApplication) is on the command line.
-bool argv_names_platform(int argc, char** argv) {
+// Whether any of `options` is on the command line (read before QApplication takes its own).
+bool argv_has(int argc, char** argv, std::initializer_list<const char*> options) {
   for (int k = 1; k < argc; ++k)
-    if (std::string(argv[k]) == "-platform" || std::string(argv[k]) == "--platform") return true;
-  return false;
-}
-
-bool argv_has(int argc, char** argv, const char* option) {
-  for (int k = 1; k < argc; ++k)
-    if (std::string(argv[k]) == option) return true;
-  return false;
-}
-
-bool argv_asks_help(int argc, char** argv) {
-  for (int k = 1; k < argc; ++k) {
-    const std::string a = argv[k];
-    if (a == "-h" || a == "--help" || a == "--help-all" || a == "-?") return true;
-  }
+    for (const char* o : options)
+      if (std::string(argv[k]) == o) return true;
   return false;
 }
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "--headless") return exec_headless(argc, argv);
-  const auto no_display = ui::no_display_reason(argv_names_platform(argc, argv));
-  if (argv_has(argc, argv, "--check-display")) {  // for scripts: pillarlab.sh run picks the GUI or the headless job
+  const auto no_display = ui::no_display_reason(argv_has(argc, argv, {"-platform", "--platform"}));
+  if (argv_has(argc, argv, {"--check-display"})) {  // for scripts: pillarlab.sh run picks the GUI or the headless job
     if (no_display) std::fprintf(stderr, "%s\n", qPrintable(*no_display));
     return no_display ? 2 : 0;
   }
   if (const auto& why = no_display) {
     // Without a display QApplication would abort with Qt's plugin message; --help needs none.
-    if (argv_asks_help(argc, argv)) {
+    if (argv_has(argc, argv, {"-h", "--help", "--help-all", "-?"})) {
       QCoreApplication core(argc, argv);
       QCommandLineParser parser;
       ui::add_launch_options(parser);

@@ -1,7 +1,5 @@
 #include "sim_worker.h"
 
-#include "pillar/run_plan.h"
-
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -85,6 +83,12 @@ pillar::Params SimWorker::params() const {
   return params_;
 }
 
+void SimWorker::stop_playing(const QString& why) {
+  playing_ = false;
+  emit playing_stopped();  // the Play button follows
+  if (!why.isEmpty()) emit message(why);
+}
+
 std::int64_t SimWorker::steps_to_pause_strain() const {
   const double strain = pause_strain_;
   if (!(strain > 0)) return -1;  // never
@@ -105,13 +109,14 @@ void SimWorker::start_run(const pillar::Params& p) {
           opt, p.diameter_large_m,
           [this](double f, const std::string& s) { emit packing_progress(f, QString::fromStdString(s)); },
           [this] { return stop_ || cancel_packing_; });  // asked inside each minimisation too
-    } catch (const pillar::Cancelled&) {
-      emit packing_progress(1.0, "no new packing");
-      throw pillar::ParamError(world_ ? "the new packing was cancelled; the run goes on as it was"
-                                      : "the packing was cancelled");
     } catch (...) {
       emit packing_progress(1.0, "no new packing");  // the progress bar goes, whatever stopped it
-      throw;
+      try {
+        throw;
+      } catch (const pillar::Cancelled&) {  // said as a refusal that names what goes on
+        throw pillar::ParamError(world_ ? "the new packing was cancelled; the run goes on as it was"
+                                        : "the packing was cancelled");
+      }
     }
     emit packing_progress(1.0, "packing ready");
   } else {
@@ -229,8 +234,8 @@ void SimWorker::open(const std::string& path, bool play) {
   description_ = file_name + QString(" (N = %1, playback)").arg(world_->size());
   emit run_described(description_);
   playback_ = true;
-  const bool was_playing = playing_.exchange(play);
-  if (was_playing && !play) emit playing_stopped();  // the Play button follows
+  if (play) playing_ = true;
+  else if (playing_) stop_playing({});
   shown_ = 0;
   emit run_reset(world_->width0_m() / params_.diameter_large_m, world_->height0_m() / params_.diameter_large_m);
   const pillar::StudyUnits units(params_);
@@ -440,9 +445,7 @@ void SimWorker::apply(Command& c) {
       inspected_grain_ = in->grain;
     }
   } catch (const pillar::BlowUpError& e) {
-    playing_ = false;
-    emit playing_stopped();
-    emit message(QString("stopped: ") + e.what());
+    stop_playing(QString("stopped: ") + e.what());
   } catch (const std::exception& e) {
     emit message(QString("refused: ") + e.what());
     if (!world_) emit no_run(QString::fromUtf8(e.what()));  // e.g. the first packing cancelled
@@ -572,8 +575,7 @@ void SimWorker::run() {
         if (shown_ + 1 < int(timeline_.size())) {
           ++shown_;
         } else {
-          playing_ = false;  // the last frame: the Play button follows
-          emit playing_stopped();
+          stop_playing({});  // the last frame
         }
         emit shown_frame_changed(shown_);
         QThread::msleep(40);
@@ -623,17 +625,12 @@ void SimWorker::run() {
           sample_step_ = steps_now;
           pending_.push_back({o.strain, o.stress_N_per_m / units.stress_N_per_m, o.bar_force_N / units.force_N, kappa, asleep});
         }
-        if (world_->step_count() == pause_step) {
-          playing_ = false;
-          emit playing_stopped();
-          emit message(QString("paused at strain %1, the pause strain (toolbar); Play goes on")
+        if (world_->step_count() == pause_step)
+          stop_playing(QString("paused at strain %1, the pause strain (toolbar); Play goes on")
                            .arg(world_->observe().strain, 0, 'f', 4));
-        }
         dirty = true;
       } catch (const pillar::BlowUpError& e) {
-        playing_ = false;
-        emit playing_stopped();
-        emit message(QString("stopped: ") + e.what());
+        stop_playing(QString("stopped: ") + e.what());
       }
     } else {
       QThread::msleep(5);

@@ -89,6 +89,9 @@ class SimWorker : public QThread {
  private:
   void apply(Command& c);
   void start_run(const pillar::Params& p);
+  // Play stops (pause strain, last frame of a playback, blow-up): the button is told, and `why`,
+  // if any, goes to the status bar.
+  void stop_playing(const QString& why);
   // The step at which the pause strain is reached in the current run; -1: no pause strain.
   std::int64_t steps_to_pause_strain() const;
   void publish();

@@ -8,7 +8,12 @@
 // sampled for the split) from the same numbers, so they agree without telling each other, and
 // the serial part that is left (F_bar in the order of near_top and its work) is thread 0's,
 // summed into locals that no other thread reads (each thread computes the bar's place for its
-// own substrate stage; the step count and the bar are set after the run). A later thread does
+// own substrate stage; the step count and the bar are set after the run). When one thread's
+// grains hold all of near_top (the top rows, on the last thread), that thread sums F_bar itself,
+// in the same order, and hands thread 0 the one number beside its displacement. Thread 0 reading
+// those forces, in lines the other thread writes again in the next step, cost that thread about
+// 500 of its 25000 cycles per step at N = 1000 (session 24, two threads in the study's flow at
+// strain 0.2: 12.37 -> 12.06-12.15 ns per grain-step, the builds alternating). A later thread does
 // the substrate stage of the grains no earlier thread's pairs reach before it waits at the gate
 // for those pairs, and the rest after.
 //
@@ -21,6 +26,29 @@
 #include "world_impl.h"
 
 namespace pillar {
+
+namespace {
+
+// F_bar: the near_top grains' normal forces summed in their order, as force_sums_finished does.
+double sum_bar_forces(const std::vector<double>& fn_top) {
+  double total = 0;
+  for (double fn : fn_top) total += fn;
+  return total;
+}
+
+// The slice whose grains [i0, i1) = slice_grains(t) hold every near_top grain (ascending), which
+// then sums F_bar itself, or -1 if near_top spans slices (thread 0 sums it after the meeting).
+template <class SliceGrains>
+int slice_holding_all(const std::vector<int>& near_top, int slices, SliceGrains slice_grains) {
+  if (near_top.empty()) return 0;
+  for (int t = 0; t < slices; ++t) {
+    const auto [i0, i1] = slice_grains(t);
+    if (near_top.front() >= i0 && near_top.back() < i1) return t;
+  }
+  return -1;
+}
+
+}  // namespace
 
 bool World::Impl::pooled_run_possible() const {
   if (!pooled_runs || !kick_done_ahead || any_asleep || !threaded_step() || !blocks_valid || !blocked.reach_ok)
@@ -62,8 +90,18 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
   const PairBlocks pairs_of = pair_blocks_awake();
   const std::uint64_t gate_round = pairs_passed.round(), meet_round = steps_met_round;
   const int n = g.size();
-  struct alignas(64) Reach {
-    double disp2[2] = {0, 0};  // by the step's parity: a thread reads the others' after meeting
+  // Slice t's blocks and grains in this run's layout.
+  auto slice_blocks = [&](int t) {
+    return std::pair{s.first_block(t) + gaps.blocks_before(t), s.end_block(t) + gaps.blocks_before(t)};
+  };
+  auto slice_grains = [&](int t) {
+    const auto [b0, b1] = slice_blocks(t);
+    return std::pair{b0 * force_block, std::min(n, b1 * force_block)};
+  };
+  const int bar_summer = bars_active ? slice_holding_all(near_top, slices, slice_grains) : -1;
+  struct alignas(64) Reach {  // by the step's parity: a thread reads the others' after meeting
+    double disp2[2] = {0, 0};
+    double bar_fn[2] = {0, 0};  // F_bar, from the thread that summed it
   };
   Reach reach[OrderedGate::kMaxThreads];
   std::int64_t steps_done = 0;
@@ -81,8 +119,8 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
 
   pool->run([&](int t) {
     if (t >= slices) return;
-    const int b0 = s.first_block(t) + gaps.blocks_before(t), b1 = s.end_block(t) + gaps.blocks_before(t);
-    const int i0 = b0 * force_block, i1 = std::min(n, b1 * force_block);
+    const auto [b0, b1] = slice_blocks(t);
+    const auto [i0, i1] = slice_grains(t);
     // The slice's grains that the pairs of earlier slices reach ([i0, reached)) need their
     // spills and must keep x and v until those pairs are done; the others do not wait.
     int reached = i0;
@@ -107,13 +145,12 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
       if (reached > i0)
         s.timed_if(sample, t, [&] { disp2 = std::max(disp2, substrate_slice(i0, reached, t, true, place)); });
       reach[t].disp2[k & 1] = disp2;
+      if (t == bar_summer) reach[t].bar_fn[k & 1] = sum_bar_forces(fn_top);  // bars_active
       steps_met.arrive_and_wait(t, slices, meet_round + std::uint64_t(k));
       double largest = 0;
       for (int other = 0; other < slices; ++other) largest = std::max(largest, reach[other].disp2[k & 1]);
       if (t == 0) {  // World::step's end: F_bar in the order of near_top, and its work
-        double total = 0;
-        if (bars_active)
-          for (double fn : fn_top) total += fn;
+        const double total = !bars_active ? 0.0 : bar_summer >= 0 ? reach[bar_summer].bar_fn[k & 1] : sum_bar_forces(fn_top);
         work_J += total * params.bar_velocity_m_per_s() * params.dt_s;  // as World::step
         if (profiled) {
           const Clock::time_point t2 = Clock::now();

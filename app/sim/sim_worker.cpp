@@ -3,7 +3,9 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <thread>
+#include <utility>
 
 #include "pillar/errors.h"
 #include "pillar/measure.h"
@@ -180,11 +182,33 @@ void SimWorker::emit_timeline() {
   emit timeline_changed(strains);
 }
 
+namespace {
+
+// Ends a save's or an open's progress report at 1.0 however it ends, unless its last frame
+// already did: at finish(), which a save calls before it reports how it ended (the GUI's end of
+// progress clears the status line), or else when it goes out of scope.
+struct FileProgressEnd {
+  std::function<void()> emit_end;
+  bool reported_end = false;
+  void finish() {
+    if (!std::exchange(reported_end, true)) emit_end();
+  }
+  ~FileProgressEnd() { finish(); }
+};
+
+}  // namespace
+
 void SimWorker::save(const std::string& path) {
+  const QString qpath = QString::fromStdString(path);
   if (timeline_.empty()) {
-    emit saved(QString::fromStdString(path), "nothing recorded yet");
+    emit saved(qpath, "nothing recorded yet", false);
     return;
   }
+  cancel_file_ = false;
+  const QString action = "saving the run";
+  FileProgressEnd progress_end{[&] { emit file_progress(action, 1.0); }};
+  const bool existed = std::filesystem::exists(path);
+  size_t written = 0;
   try {
     pillar::World first(timeline_.front());
     pillar::TrajectoryReplacement replacement(path, first);  // an existing file stays until the new one is whole
@@ -192,17 +216,29 @@ void SimWorker::save(const std::string& path) {
     out.set_setting("frame_interval_steps", timeline_spacing_);
     out.set_setting("sample_interval_steps", timeline_spacing_);
     for (size_t k = 0; k < timeline_.size(); ++k) {
+      if (cancel_file_ || stop_) throw pillar::Cancelled("the save was cancelled");
       pillar::World w(timeline_[k]);
       out.write_sample(w.observe());
       out.write_frame(timeline_[k]);
-      emit file_progress("saving the run", double(k + 1) / double(timeline_.size()));  // seconds per hundred frames at large N
+      written = k + 1;
+      progress_end.reported_end = written == timeline_.size();
+      emit file_progress(action, double(written) / double(timeline_.size()));  // seconds per hundred frames at large N
     }
     replacement.commit();
     unsaved_frames_ = 0;
     emit unsaved_frames_changed(0);  // before saved(): a close waiting for the save finds nothing unsaved
-    emit saved(QString::fromStdString(path), "");
+    emit saved(qpath, "", false);
+  } catch (const pillar::Cancelled&) {  // the replacement, abandoned, removed its partial file
+    progress_end.finish();
+    emit saved(qpath,
+               QString("cancelled after %1 of %2 frames; nothing was written%3")
+                   .arg(written)
+                   .arg(timeline_.size())
+                   .arg(existed ? ", and the existing file is as it was" : ""),
+               true);
   } catch (const std::exception& e) {
-    emit saved(QString::fromStdString(path), e.what());
+    progress_end.finish();
+    emit saved(qpath, e.what(), false);
   }
 }
 
@@ -216,8 +252,13 @@ void SimWorker::open(const std::string& path, bool play) {
   std::vector<pillar::WorldState> frames;
   const QString file_name = QString::fromStdString(std::filesystem::path(path).filename().string());
   const QString action = "opening " + file_name;
+  cancel_file_ = false;
+  FileProgressEnd progress_end{[&] { emit file_progress(action, 1.0); }};
   for (size_t k = 0; k < steps.size(); k += stride) {
+    if (cancel_file_ || stop_)
+      throw pillar::Cancelled("opening '" + path + "' was cancelled" + (world_ ? "; the run goes on as it was" : ""));
     frames.push_back(in.state(std::int64_t(k)));
+    progress_end.reported_end = k + stride >= steps.size();
     emit file_progress(action, std::min(1.0, double(k + stride) / double(steps.size())));
   }
   auto world = std::make_unique<pillar::World>(frames.back());
@@ -446,6 +487,9 @@ void SimWorker::apply(Command& c) {
     }
   } catch (const pillar::BlowUpError& e) {
     stop_playing(QString("stopped: ") + e.what());
+  } catch (const pillar::Cancelled& e) {  // asked for (an open): said as it is, not as a refusal
+    emit message(QString::fromUtf8(e.what()));
+    if (!world_) emit no_run(QString::fromUtf8(e.what()));
   } catch (const std::exception& e) {
     emit message(QString("refused: ") + e.what());
     if (!world_) emit no_run(QString::fromUtf8(e.what()));  // e.g. the first packing cancelled

@@ -49,6 +49,9 @@ class SimWorker : public QThread {
   void cancel_export() { cancel_export_ = true; }
   // Stops a new packing (within a few dozen FIRE iterations); the run it would replace goes on.
   void cancel_packing() { cancel_packing_ = true; }
+  // Stops a save or an open after the frame in hand: a save leaves no file (an existing one as
+  // it was), an open leaves the run on screen as it was.
+  void cancel_file() { cancel_file_ = true; }
   TripleBuffer<Snapshot>& snapshots() { return snapshots_; }
   std::uint64_t commands_applied() const { return applied_; }
   pillar::Params params() const;  // the parameters of the current run (copy, locked)
@@ -65,9 +68,11 @@ class SimWorker : public QThread {
   void snapshot_published();                           // coalesced by the GUI
   void timeline_changed(QVector<double> strains);      // recorded frames (their strains)
   void shown_frame_changed(int index);                 // -1: live
-  void saved(QString path, QString error);             // error empty on success
+  // error empty on success; cancelled: cancel_file() stopped it (error says what was kept)
+  void saved(QString path, QString error, bool cancelled);
   // While a save or an open runs: what ("saving the run", "opening run.h5") and the fraction of
-  // its frames done; 1.0 when they are all written or read.
+  // its frames done; 1.0 when they are all written or read, and also when it stops short (an
+  // error, a cancel), so that the progress bar goes.
   void file_progress(QString action, double fraction);
   void movie_progress(double fraction);
   void crossover_ready(sim::CrossoverResult result);
@@ -127,7 +132,8 @@ class SimWorker : public QThread {
   void apply_swap_runs();
   void emit_undo_state();
 
-  std::atomic<bool> playing_{false}, stop_{false}, cancel_export_{false}, cancel_packing_{false};
+  std::atomic<bool> playing_{false}, stop_{false}, cancel_export_{false}, cancel_packing_{false},
+      cancel_file_{false};
   std::atomic<double> pause_strain_{kDefaultPauseStrain};
   QString description_;  // of the current run (run_described)
   std::atomic<std::uint64_t> applied_{0};

@@ -88,12 +88,22 @@ MainWindow::MainWindow(const pillar::Params& initial, const QString& trajectory,
   statusBar()->addWidget(status_, 1);
   statusBar()->addPermanentWidget(progress_);
   cancel_packing_ = new QPushButton("Cancel");
+  cancel_packing_->setObjectName("cancel_packing");
   cancel_packing_->setToolTip("Stop the new packing; the run goes on as it was");
   cancel_packing_->setVisible(false);
   statusBar()->addPermanentWidget(cancel_packing_);
   connect(cancel_packing_, &QPushButton::clicked, this, [this] {
     worker_->cancel_packing();
-    status_->setText("packing: cancelling...");
+    show_progress_text("packing: cancelling...");
+  });
+  cancel_file_ = new QPushButton("Cancel");
+  cancel_file_->setObjectName("cancel_file");
+  cancel_file_->setToolTip("Stop saving or opening; nothing changes (an existing file and the run on screen stay as they were)");
+  cancel_file_->setVisible(false);
+  statusBar()->addPermanentWidget(cancel_file_);
+  connect(cancel_file_, &QPushButton::clicked, this, [this] {
+    worker_->cancel_file();
+    show_progress_text("cancelling...");
   });
   build_toolbar();
   build_menus();
@@ -119,7 +129,7 @@ MainWindow::MainWindow(const pillar::Params& initial, const QString& trajectory,
     progress_->setVisible(f < 1.0);
     cancel_packing_->setVisible(f < 1.0);
     progress_->setValue(int(100 * f));
-    status_->setText("packing: " + s);
+    show_progress_text("packing: " + s);
     // Seen only while no pillar is drawn (the first packing).
     viewport_->set_placeholder(f < 1.0 ? QString("Generating the packing (%1 %): %2").arg(int(100 * f)).arg(s) : QString());
   });
@@ -178,13 +188,16 @@ MainWindow::MainWindow(const pillar::Params& initial, const QString& trajectory,
   connect(worker_, &sim::SimWorker::unsaved_frames_changed, this, [this](int n) { unsaved_frames_ = n; });
   connect(worker_, &sim::SimWorker::file_progress, this, [this](const QString& action, double f) {
     progress_->setVisible(f < 1.0);
+    cancel_file_->setVisible(f < 1.0);
     progress_->setValue(int(100 * f));
-    status_->setText(f < 1.0 ? QString("%1: %2 %").arg(action).arg(int(100 * f)) : QString());
+    show_progress_text(f < 1.0 ? QString("%1: %2 %").arg(action).arg(int(100 * f)) : QString());
   });
-  connect(worker_, &sim::SimWorker::saved, this, [this](const QString& path, const QString& error) {
+  connect(worker_, &sim::SimWorker::saved, this, [this](const QString& path, const QString& error, bool cancelled) {
     progress_->setVisible(false);  // also when it failed midway
+    cancel_file_->setVisible(false);
     const bool closing = std::exchange(close_after_save_, false);
     if (error.isEmpty()) statusBar()->showMessage("saved the run to " + path, 10000);
+    else if (cancelled) statusBar()->showMessage("Save run " + path + ": " + error, 10000);
     else QMessageBox::warning(this, "Save run", "Could not save " + path + ":\n" + error);
     if (closing && error.isEmpty()) close();
   });
@@ -214,8 +227,16 @@ MainWindow::~MainWindow() {
 
 void MainWindow::set_pause_strain(double strain) { pause_at_->setValue(strain); }
 
+// Long work's progress in the status line. A temporary message still showing would be drawn
+// over by it (seen while opening a file: "opening run.h5..." under "opening run.h5: 62 %"), so
+// the progress replaces it.
+void MainWindow::show_progress_text(const QString& text) {
+  statusBar()->clearMessage();
+  status_->setText(text);
+}
+
 void MainWindow::open_trajectory(const QString& path, bool play) {
-  statusBar()->showMessage("opening " + QFileInfo(path).fileName() + "...", 5000);
+  show_progress_text("opening " + QFileInfo(path).fileName() + "...");
   play_->setChecked(play);
   worker_->post(sim::OpenTrajectory{path.toStdString(), play});  // refused with the reason if it is not ours
 }

@@ -70,6 +70,7 @@ class MainWindow : public QMainWindow {
   void build_toolbar();
   void build_menus();
   void update_status();
+  void show_progress_text(const QString& text);  // a packing's, a save's or an open's, in the status line
 
   sim::SimWorker* worker_;
   ViewportWidget* viewport_;
@@ -89,6 +90,7 @@ class MainWindow : public QMainWindow {
   QLabel* timeline_label_;
   QPushButton* live_;
   QPushButton* cancel_packing_;  // beside the packing's progress bar
+  QPushButton* cancel_file_;     // beside a save's or an open's progress bar
   QVector<double> timeline_strains_;
   bool repaint_pending_ = false;
   int unsaved_frames_ = 0;

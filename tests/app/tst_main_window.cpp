@@ -5,6 +5,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QProgressBar>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QStatusBar>
@@ -185,10 +186,9 @@ class TstMainWindow : public QObject {
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     QVERIFY(QTest::qWaitFor([&] { return w.viewport().placeholder().startsWith("Generating the packing"); }, 30000));
-    QPushButton* cancel = nullptr;
-    for (QPushButton* b : w.statusBar()->findChildren<QPushButton*>())
-      if (b->text() == "Cancel") cancel = b;
-    QVERIFY(cancel && cancel->isVisible());
+    auto* cancel = w.statusBar()->findChild<QPushButton*>("cancel_packing");
+    QVERIFY(cancel && cancel->isVisible() && cancel->text() == "Cancel");
+    QVERIFY(!w.statusBar()->findChild<QPushButton*>("cancel_file")->isVisible());  // a save's or an open's
     QTest::mouseClick(cancel, Qt::LeftButton);
     QVERIFY(QTest::qWaitFor([&] { return w.viewport().placeholder().startsWith("No pillar"); }, 10000));
     QVERIFY(w.viewport().placeholder().contains("Apply and restart"));
@@ -229,6 +229,9 @@ class TstMainWindow : public QObject {
         if (a->isCheckable() && (a->text() == "Play" || a->text() == "Pause")) play = a;
     QVERIFY(play);
     QVERIFY(QTest::qWaitFor([&] { return !play->isChecked() && play->text() == "Play"; }, 5000));
+    // The open's progress bar and its Cancel button are gone with its end.
+    QVERIFY(QTest::qWaitFor([&] { return !w.statusBar()->findChild<QPushButton*>("cancel_file")->isVisible(); }, 5000));
+    QVERIFY(!w.statusBar()->findChild<QProgressBar*>()->isVisible());
     QVERIFY(!w.worker().playing());
     QFile::remove(file);
   }

@@ -203,6 +203,76 @@ class TstSimWorker : public QObject {
     QVERIFY(!w.playing());
   }
 
+  // Cancel during a save: no file is written and an existing one stays byte for byte; during an
+  // open: the live run stays. Either way the progress ends at 1 (the bar goes), and the next save
+  // is not cancelled by the old request.
+  void saveAndOpenCanBeCancelled() {
+    sim::SimWorker w;
+    QSignalSpy timeline(&w, &sim::SimWorker::timeline_changed);
+    QSignalSpy saved(&w, &sim::SimWorker::saved);
+    QSignalSpy messages(&w, &sim::SimWorker::message);
+    QSignalSpy described(&w, &sim::SimWorker::run_described);
+    w.start();
+    w.post(sim::SetParams{small()});
+    w.set_playing(true);
+    QVERIFY(wait_for([&] { return !timeline.isEmpty() && timeline.last().at(0).value<QVector<double>>().size() >= 6; }));
+    w.set_playing(false);
+    const QString path = QDir::tempPath() + "/pillarlab_cancel_test.h5";
+    QFile::remove(path);
+    w.post(sim::SaveRun{path.toStdString()});
+    QVERIFY(wait_for([&] { return saved.size() == 1; }));
+    QVERIFY2(saved.last().at(1).toString().isEmpty(), qPrintable(saved.last().at(1).toString()));
+    QFile before_file(path);
+    QVERIFY(before_file.open(QIODevice::ReadOnly));
+    const QByteArray before = before_file.readAll();
+    before_file.close();
+    w.set_playing(true);  // the timeline grows: the next save would differ
+    QVERIFY(wait_for([&] { return timeline.last().at(0).value<QVector<double>>().size() >= 7; }));
+    w.set_playing(false);
+
+    // Cancelled at its first frame's report (on the worker's thread, as a click lands between two).
+    QSignalSpy file_progress(&w, &sim::SimWorker::file_progress);
+    auto cancel_at_first = connect(&w, &sim::SimWorker::file_progress, &w, [&w](const QString&, double f) {
+      if (f < 1.0) w.cancel_file();
+    }, Qt::DirectConnection);
+    int progress_reports_at_saved = -1;  // the progress ends before saved() (its end clears the status line)
+    auto count_at_saved = connect(&w, &sim::SimWorker::saved, &w, [&] { progress_reports_at_saved = int(file_progress.size()); },
+                                  Qt::DirectConnection);
+    w.post(sim::SaveRun{path.toStdString()});
+    QVERIFY(wait_for([&] { return saved.size() == 2; }));
+    disconnect(count_at_saved);
+    QCOMPARE(progress_reports_at_saved, 2);
+    QCOMPARE(saved.last().at(2).toBool(), true);
+    const QString why = saved.last().at(1).toString();
+    QVERIFY2(why.contains("cancelled after 1 of") && why.contains("existing file is as it was"), qPrintable(why));
+    QFile after_file(path);
+    QVERIFY(after_file.open(QIODevice::ReadOnly));
+    QVERIFY(after_file.readAll() == before);
+    QVERIFY(!QFile::exists(path + ".partial"));
+    QCOMPARE(file_progress.last().at(1).toDouble(), 1.0);
+    QCOMPARE(file_progress.size(), 2);  // the first frame, then the end
+
+    // An open cancelled at its first frame: the live run goes on, under its own name.
+    const int described_before = int(described.size());
+    file_progress.clear();
+    w.post(sim::OpenTrajectory{path.toStdString()});
+    QVERIFY(wait_for([&] { return said(messages, "was cancelled; the run goes on as it was"); }));
+    QCOMPARE(file_progress.last().at(1).toDouble(), 1.0);
+    QCOMPARE(int(described.size()), described_before);
+    const std::int64_t step_before = latest_step(w);
+    w.post(sim::StepOnce{10});  // a playback of the file would not step
+    QVERIFY(wait_for([&] { return latest_step(w) >= step_before + 10; }));
+
+    // Not cancelled: the old request does not carry over.
+    disconnect(cancel_at_first);
+    w.post(sim::SaveRun{path.toStdString()});
+    QVERIFY(wait_for([&] { return saved.size() == 3; }));
+    QVERIFY2(saved.last().at(1).toString().isEmpty(), qPrintable(saved.last().at(1).toString()));
+    QCOMPARE(saved.last().at(2).toBool(), false);
+    QVERIFY(pillar::TrajectoryReader(path.toStdString()).frame_count() >= 7);
+    QFile::remove(path);
+  }
+
   void openingAForeignFileKeepsTheRun() {
     sim::SimWorker w;
     QSignalSpy messages(&w, &sim::SimWorker::message);

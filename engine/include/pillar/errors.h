@@ -21,7 +21,8 @@ struct BlowUpError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Long work (a new packing) stopped because its caller asked (a Cancel button, a closing window).
+// Long work (a new packing, the app's save or open) stopped because its caller asked (a Cancel
+// button, a closing window).
 struct Cancelled : std::runtime_error {
   using std::runtime_error::runtime_error;
 };

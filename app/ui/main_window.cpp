@@ -1,5 +1,7 @@
 #include "main_window.h"
 
+#include <functional>
+
 #include <QAction>
 #include <QApplication>
 #include <QCheckBox>
@@ -87,24 +89,24 @@ MainWindow::MainWindow(const pillar::Params& initial, const QString& trajectory,
   progress_->setVisible(false);
   statusBar()->addWidget(status_, 1);
   statusBar()->addPermanentWidget(progress_);
-  cancel_packing_ = new QPushButton("Cancel");
-  cancel_packing_->setObjectName("cancel_packing");
-  cancel_packing_->setToolTip("Stop the new packing; the run goes on as it was");
-  cancel_packing_->setVisible(false);
-  statusBar()->addPermanentWidget(cancel_packing_);
-  connect(cancel_packing_, &QPushButton::clicked, this, [this] {
-    worker_->cancel_packing();
-    show_progress_text("packing: cancelling...");
-  });
-  cancel_file_ = new QPushButton("Cancel");
-  cancel_file_->setObjectName("cancel_file");
-  cancel_file_->setToolTip("Stop saving or opening; nothing changes (an existing file and the run on screen stay as they were)");
-  cancel_file_->setVisible(false);
-  statusBar()->addPermanentWidget(cancel_file_);
-  connect(cancel_file_, &QPushButton::clicked, this, [this] {
-    worker_->cancel_file();
-    show_progress_text("cancelling...");
-  });
+  // A Cancel button beside the progress bar, shown while its kind of work runs.
+  auto cancel_button = [this](const char* name, const QString& tip, std::function<void()> cancel, QString said) {
+    auto* b = new QPushButton("Cancel");
+    b->setObjectName(name);
+    b->setToolTip(tip);
+    b->setVisible(false);
+    statusBar()->addPermanentWidget(b);
+    connect(b, &QPushButton::clicked, this, [this, cancel, said] {
+      cancel();
+      show_progress_text(said);
+    });
+    return b;
+  };
+  cancel_packing_ = cancel_button("cancel_packing", "Stop the new packing; the run goes on as it was",
+                                  [this] { worker_->cancel_packing(); }, "packing: cancelling...");
+  cancel_file_ = cancel_button("cancel_file",
+                               "Stop saving or opening; nothing changes (an existing file and the run on screen stay as they were)",
+                               [this] { worker_->cancel_file(); }, "cancelling...");
   build_toolbar();
   build_menus();
 

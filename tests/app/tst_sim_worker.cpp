@@ -31,6 +31,17 @@ bool said(const QSignalSpy& messages, const QString& text) {
     if (m.at(0).toString().contains(text)) return true;
   return false;
 }
+// The number of recorded frames in the worker's latest timeline_changed (spied on).
+int recorded(const QSignalSpy& timeline) {
+  return timeline.isEmpty() ? 0 : int(timeline.last().at(0).value<QVector<double>>().size());
+}
+// Plays until the timeline holds `frames` recorded frames, then pauses.
+bool play_until_recorded(sim::SimWorker& w, const QSignalSpy& timeline, int frames) {
+  w.set_playing(true);
+  const bool reached = wait_for([&] { return recorded(timeline) >= frames; });
+  w.set_playing(false);
+  return reached;
+}
 // The newest snapshot's step (the GUI side of the hand-off); -1 before the first one.
 std::int64_t latest_step(sim::SimWorker& w) {
   w.snapshots().take();
@@ -115,9 +126,7 @@ class TstSimWorker : public QObject {
     QSignalSpy saved(&w, &sim::SimWorker::saved);
     w.start();
     w.post(sim::SetParams{small()});
-    w.set_playing(true);
-    QVERIFY(wait_for([&] { return !timeline.isEmpty() && timeline.last().at(0).value<QVector<double>>().size() >= 4; }));
-    w.set_playing(false);
+    QVERIFY(play_until_recorded(w, timeline, 4));
     const QVector<double> strains = timeline.last().at(0).value<QVector<double>>();
     QVERIFY(strains[1] > strains[0]);
     // Show a recorded frame: the snapshot is that frame, not the live one.
@@ -214,9 +223,7 @@ class TstSimWorker : public QObject {
     QSignalSpy described(&w, &sim::SimWorker::run_described);
     w.start();
     w.post(sim::SetParams{small()});
-    w.set_playing(true);
-    QVERIFY(wait_for([&] { return !timeline.isEmpty() && timeline.last().at(0).value<QVector<double>>().size() >= 6; }));
-    w.set_playing(false);
+    QVERIFY(play_until_recorded(w, timeline, 6));
     const QString path = QDir::tempPath() + "/pillarlab_cancel_test.h5";
     QFile::remove(path);
     w.post(sim::SaveRun{path.toStdString()});
@@ -226,9 +233,7 @@ class TstSimWorker : public QObject {
     QVERIFY(before_file.open(QIODevice::ReadOnly));
     const QByteArray before = before_file.readAll();
     before_file.close();
-    w.set_playing(true);  // the timeline grows: the next save would differ
-    QVERIFY(wait_for([&] { return timeline.last().at(0).value<QVector<double>>().size() >= 7; }));
-    w.set_playing(false);
+    QVERIFY(play_until_recorded(w, timeline, 7));  // the timeline grows: the next save would differ
 
     // Cancelled at its first frame's report (on the worker's thread, as a click lands between two).
     QSignalSpy file_progress(&w, &sim::SimWorker::file_progress);

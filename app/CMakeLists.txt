@@ -5,6 +5,7 @@ add_library(pillar_report STATIC
   report/colormap.cpp
   report/grain_map.cpp
   report/plot_figure.cpp
+  report/qt_messages.cpp
 )
 target_include_directories(pillar_report PUBLIC report)
 target_link_libraries(pillar_report PUBLIC pillar_engine Qt6::Gui Qt6::Widgets Qt6::PrintSupport Qt6::Svg

@@ -20,6 +20,7 @@
 #include "main_window.h"
 #include "pillar/errors.h"
 #include "pillar/trajectory.h"
+#include "qt_messages.h"
 #include "work_precision_table.h"
 
 namespace {
@@ -67,6 +68,7 @@ int main(int argc, char** argv) {
   format.setProfile(QSurfaceFormat::CoreProfile);
   format.setSamples(0);
   QSurfaceFormat::setDefaultFormat(format);
+  report::drop_qt_runtime_dir_note();
   QApplication app(argc, argv);
   QApplication::setApplicationName("PillarLab");
   QCommandLineParser parser;

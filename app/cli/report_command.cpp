@@ -14,6 +14,7 @@
 #include "pillar/errors.h"
 #include "pillar/measure.h"
 #include "plot_figure.h"
+#include "qt_messages.h"
 #include "trajectory_index.h"
 
 namespace cli {
@@ -35,21 +36,11 @@ are overlaid; grain maps, g(r), p(x/W) and the crossover come from the first run
 
 }  // namespace
 
-namespace {
-// Qt's note that $XDG_RUNTIME_DIR is unset (as in root shells and CI) says nothing about the
-// command's work, yet it came first in every render and report; other messages pass.
-QtMessageHandler qt_default_handler = nullptr;
-void drop_runtime_dir_note(QtMsgType type, const QMessageLogContext& context, const QString& text) {
-  if (text.startsWith("QStandardPaths: XDG_RUNTIME_DIR not set")) return;
-  qt_default_handler(type, context, text);
-}
-}  // namespace
-
 // QCustomPlot and QPainter need a QApplication; without a display it runs offscreen.
 void ensure_gui_application() {
   if (QCoreApplication::instance()) return;
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
-  qt_default_handler = qInstallMessageHandler(drop_runtime_dir_note);
+  report::drop_qt_runtime_dir_note();
   static int argc = 1;
   static char name[] = "pillarlab-cli";
   static char* argv[] = {name, nullptr};

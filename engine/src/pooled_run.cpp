@@ -21,6 +21,7 @@
 // the bits are the same (tst_determinism runs with and without runs).
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 
 #include "run_gaps.h"
 #include "world_impl.h"
@@ -28,6 +29,32 @@
 namespace pillar {
 
 namespace {
+// The grains [i0, i1) that an earlier thread's pairs have just read: their lines are in that
+// thread's cache, and the substrate stage writes them next (the spills' sums, the rule and the
+// kicks, the drift). A write to a line another core holds waits for that core to give it up,
+// and those waits came one after another: at N = 1000 the 40-90 reached grains cost the later
+// thread 2700-3100 cycles a step, about 40 a grain against 7 for its others (session 24). So
+// every such line is asked for at once, for writing (PREFETCHW; a hint, which changes no result,
+// and a no-op on CPUs without it), as soon as the gate says the earlier pairs are done with
+// them: two threads in the study's flow at strain 0.2 12.11 -> 11.32-11.45 ns per grain-step,
+// in its creep at strain 0.04 (no sleepers) 9.36-9.47 -> 9.18-9.19, the same bits. Prefetching
+// the earlier thread's spills for reading as well gained nothing.
+void claim_for_writing(const GrainState& g, int i0, int i1) {
+#if defined(__x86_64__)
+  constexpr std::size_t kLine = 64;
+  auto claim = [](const void* first, const void* end) {
+    // From the line holding `first` to the one holding the last byte before `end`.
+    auto p = reinterpret_cast<std::uintptr_t>(first) & ~std::uintptr_t(kLine - 1);
+    for (; p < reinterpret_cast<std::uintptr_t>(end); p += kLine)
+      asm volatile("prefetchw %0" : : "m"(*reinterpret_cast<const char*>(p)));
+  };
+  for (const std::vector<double>* a : {&g.x, &g.y, &g.vx, &g.vy, &g.omega, &g.fx, &g.fy, &g.torque})
+    claim(a->data() + i0, a->data() + i1);
+  claim(g.at_rest.data() + i0, g.at_rest.data() + i1);
+#else
+  (void)g, (void)i0, (void)i1;
+#endif
+}
 
 // F_bar: the near_top grains' normal forces summed in their order, as force_sums_finished does.
 double sum_bar_forces(const std::vector<double>& fn_top) {
@@ -142,6 +169,7 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
       double disp2 = 0;
       if (reached < i1) s.timed_if(sample, t, [&] { disp2 = substrate_slice(reached, i1, t, true, place); });
       pairs_passed.wait_for_earlier(t, gate_round + std::uint64_t(k));
+      if (reached > i0) claim_for_writing(g, i0, reached);
       if (reached > i0)
         s.timed_if(sample, t, [&] { disp2 = std::max(disp2, substrate_slice(i0, reached, t, true, place)); });
       reach[t].disp2[k & 1] = disp2;

@@ -36,9 +36,10 @@ namespace {
 // thread 2700-3100 cycles a step, about 40 a grain against 7 for its others (session 24). So
 // every such line is asked for at once, for writing (PREFETCHW; a hint, which changes no result,
 // and a no-op on CPUs without it), as soon as the gate says the earlier pairs are done with
-// them: two threads in the study's flow at strain 0.2 12.11 -> 11.32-11.45 ns per grain-step,
-// in its creep at strain 0.04 (no sleepers) 9.36-9.47 -> 9.18-9.19, the same bits. Prefetching
-// the earlier thread's spills for reading as well gained nothing.
+// them: two threads in the study's flow at strain 0.2 12.05-12.25 -> 11.28-11.39 ns per
+// grain-step, the builds alternating (in its creep at strain 0.04, no sleepers, 9.36-9.47 ->
+// 9.18-9.19), the same bits. Prefetching the earlier thread's spills for reading as well, or the
+// grains of later threads that a thread's pairs read, gained nothing.
 void claim_for_writing(const GrainState& g, int i0, int i1) {
 #if defined(__x86_64__)
   constexpr std::size_t kLine = 64;
@@ -169,9 +170,10 @@ std::int64_t World::Impl::pooled_run(std::int64_t max_steps) {
       double disp2 = 0;
       if (reached < i1) s.timed_if(sample, t, [&] { disp2 = substrate_slice(reached, i1, t, true, place); });
       pairs_passed.wait_for_earlier(t, gate_round + std::uint64_t(k));
-      if (reached > i0) claim_for_writing(g, i0, reached);
-      if (reached > i0)
+      if (reached > i0) {
+        claim_for_writing(g, i0, reached);
         s.timed_if(sample, t, [&] { disp2 = std::max(disp2, substrate_slice(i0, reached, t, true, place)); });
+      }
       reach[t].disp2[k & 1] = disp2;
       if (t == bar_summer) reach[t].bar_fn[k & 1] = sum_bar_forces(fn_top);  // bars_active
       steps_met.arrive_and_wait(t, slices, meet_round + std::uint64_t(k));

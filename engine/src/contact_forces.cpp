@@ -407,10 +407,7 @@ void World::Impl::finish_force_sums(int i0, int i1, int slice, const StepPlace& 
 }
 
 void World::Impl::force_sums_finished() {
-  double total = 0;  // F_bar, summed in the order of near_top on any thread count
-  if (bars_active)
-    for (double fn : bar_fn_top) total += fn;
-  bar_force = total;
+  bar_force = bars_active ? sum_bar_forces(bar_fn_top) : 0.0;
   max_overlap = std::max(max_overlap, finish_overlap.largest());
   if (spills_pending)  // the blocked sum ran: its slices' largest overlaps too
     max_overlap = std::max(max_overlap, blocked.slice_overlap.largest());

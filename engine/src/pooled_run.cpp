@@ -57,13 +57,6 @@ void claim_for_writing(const GrainState& g, int i0, int i1) {
 #endif
 }
 
-// F_bar: the near_top grains' normal forces summed in their order, as force_sums_finished does.
-double sum_bar_forces(const std::vector<double>& fn_top) {
-  double total = 0;
-  for (double fn : fn_top) total += fn;
-  return total;
-}
-
 // The slice whose grains [i0, i1) = slice_grains(t) hold every near_top grain (ascending), which
 // then sums F_bar itself, or -1 if near_top spans slices (thread 0 sums it after the meeting).
 template <class SliceGrains>

@@ -274,6 +274,13 @@ struct World::Impl {
   // (force_sums_finished). So no thread touches another's grains between the stages.
   void finish_force_sums(int i0, int i1, int slice, const StepPlace& place);
   void force_sums_finished();
+  // F_bar from the top bar's grains' normal forces, summed in the order of near_top (the same
+  // bits on any thread count: force_sums_finished, and a run's steps in pooled_run.cpp).
+  static double sum_bar_forces(const std::vector<double>& fn_top) {
+    double total = 0;
+    for (double fn : fn_top) total += fn;
+    return total;
+  }
   void add_spills(int i0, int i1);  // if the blocked sum left spills
   bool spills_pending = false;
   std::vector<double> bar_fn_top;            // normal force of each near_top grain on the bar (N)

@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", qPrintable(*why));
     return 2;
   }
-  QSurfaceFormat format;  // before QApplication (design.md)
+  QSurfaceFormat format;  // before QApplication (docs/architecture.md)
   format.setVersion(3, 3);
   format.setProfile(QSurfaceFormat::CoreProfile);
   format.setSamples(0);
@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
   ui::add_launch_options(parser);
   parser.process(app);  // --help, and unknown options refused with Qt's message
   // Defaults: the fastest setting whose error bench_work_precision found within the noise floor
-  // of the study's own settings (model.md §5), or the next tier if none is (WorkPrecisionTable::
+  // of the study's own settings (docs/model.md §5), or the next tier if none is (WorkPrecisionTable::
   // default_setting: 2 x the floor, 2 %, 5 %); S = 100 without a table.
   pillar::Params defaults;
   defaults.bar_speedup = 100;

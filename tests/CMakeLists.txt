@@ -126,3 +126,10 @@ endforeach()
 set_tests_properties(gui_without_gl33 PROPERTIES LABELS "fast;gui" TIMEOUT 120 WILL_FAIL TRUE)
 set_tests_properties(gui_without_gl33_message PROPERTIES LABELS "fast;gui" TIMEOUT 120
   PASS_REGULAR_EXPRESSION "OpenGL 3.3 is not available: the display offers OpenGL 2\\.1.*no screenshot of the grains")
+
+# The tree's own text: no history of its making, no broken links in README.md and docs/.
+add_executable(tst_tree_text tree/tst_tree_text.cpp)
+target_link_libraries(tst_tree_text PRIVATE Qt6::Core Qt6::Test)
+target_compile_definitions(tst_tree_text PRIVATE PILLAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME tst_tree_text COMMAND tst_tree_text)
+set_tests_properties(tst_tree_text PROPERTIES LABELS fast TIMEOUT 120)

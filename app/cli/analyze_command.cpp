@@ -1,4 +1,4 @@
-// `analyze`: the measurements of model.md §4 from a saved trajectory, written to a sidecar file
+// `analyze`: the measurements of docs/model.md §4 from a saved trajectory, written to a sidecar file
 // run.analysis.h5 (the trajectory is never altered) and to CSV tables in run.analysis/.
 // Time intervals are given in the study's R/v_c; with a bar speed-up S they mean the same bar
 // travel (see measure::interval_s).

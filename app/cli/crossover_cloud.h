@@ -1,4 +1,4 @@
-// The (eta_s, D2min/R^2) cloud of the crossover analysis (model.md §4): at least 8 start times
+// The (eta_s, D2min/R^2) cloud of the crossover analysis (docs/model.md §4): at least 8 start times
 // spaced by (2/3) R/v_c, intervals {2, 4, ..., 128}/15 R/v_c, as far as the file allows.
 #pragma once
 #include <string>

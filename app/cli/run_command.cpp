@@ -176,7 +176,7 @@ same, bit for bit, as a run that was never interrupted.
 
 const char* kPackHelp = R"(usage: pillarlab-cli pack --n <N> --seed <s> --out <packing.h5> [--threads <t>] [--certify] [--overwrite] [--quiet]
 
-Generates the jammed packing of N grains (O'Hern protocol, model.md section 2) and saves the
+Generates the jammed packing of N grains (O'Hern protocol, docs/model.md section 2) and saves the
 pillar, to start several runs from one packing with 'run --packing'.
 
 The search decides jammed or not on states minimised to a relative energy change of 1e-7; the

@@ -1,7 +1,7 @@
 // The OpenGL 3.3 core functions the renderer uses, loaded through a getProcAddress callback so that
 // one renderer runs in a QOpenGLWidget (QOpenGLContext::getProcAddress) and in an OSMesa context
 // (OSMesaGetProcAddress) in the same binary. Never call gl* symbols directly: libOSMesa and the
-// system GL export the same names (design.md).
+// system GL export the same names (docs/architecture.md, "One renderer").
 #pragma once
 #include <GL/glcorearb.h>
 

@@ -1,6 +1,6 @@
 // An offscreen OpenGL 3.3 core context in system memory (Mesa's llvmpipe), for headless rendering
 // with no display. Create, use and destroy it on one thread, and keep it off the Qt GUI thread's
-// own GL contexts (design.md).
+// own GL contexts (docs/architecture.md, "One renderer").
 #pragma once
 #include <QImage>
 #include <memory>

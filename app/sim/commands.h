@@ -1,5 +1,5 @@
 // Commands from the GUI to the engine thread, applied between steps. Short-locked queue; play and
-// stop are atomic flags (design.md, "Commands").
+// stop are atomic flags (docs/architecture.md, "The desktop app's threads").
 #pragma once
 #include <deque>
 #include <mutex>

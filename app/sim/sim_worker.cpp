@@ -283,7 +283,7 @@ void SimWorker::open(const std::string& path, bool play) {
   QVector<Sample> samples;
   for (const auto& o : in.samples())
     samples.push_back({o.strain, o.stress_N_per_m / units.stress_N_per_m, o.bar_force_N / units.force_N, NAN});
-  // kappa between consecutive kept frames (model.md §4), on the sample nearest to the later one.
+  // kappa between consecutive kept frames (docs/model.md §4), on the sample nearest to the later one.
   for (size_t k = 1; k < timeline_.size() && !samples.isEmpty(); ++k) {
     const pillar::WorldState& f = timeline_[k];
     const double strain = (f.bar_top_y0_m - pillar::measure::bar_top_y_m(f)) / f.height0_m;

@@ -1,6 +1,6 @@
 // The engine thread: owns the World, steps it in time slices, applies queued commands between
 // steps only, publishes a snapshot at most 60 times a second and sends plot samples in batches
-// about 10 times a second. The GUI never touches the World (design.md).
+// about 10 times a second. The GUI never touches the World (docs/architecture.md).
 #pragma once
 #include <QObject>
 #include <QThread>

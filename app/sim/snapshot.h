@@ -1,4 +1,4 @@
-// What the engine thread hands to the GUI: a header and float arrays sized once (design.md).
+// What the engine thread hands to the GUI: a header and float arrays sized once (docs/architecture.md).
 // Only what the current view needs is filled: the field on screen, force chains only in force
 // views, the earlier positions only while the inspector or a J2/D2min view wants them.
 #pragma once

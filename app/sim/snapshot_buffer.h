@@ -1,6 +1,6 @@
 // Triple buffer: the engine writes into its own slot and swaps it into the middle with one atomic
 // exchange; the GUI swaps the middle out when it is fresh. Nobody waits and the newest frame
-// wins (design.md, "Hand-off"). T must be default-constructible; slots are reused, so arrays
+// wins (docs/architecture.md, "The desktop app's threads"). T must be default-constructible; slots are reused, so arrays
 // keep their capacity.
 #pragma once
 #include <atomic>

@@ -1,5 +1,7 @@
 #include "work_precision_table.h"
 
+#include "work_precision_format.h"
+
 #include <algorithm>
 
 #include <QFile>
@@ -14,15 +16,26 @@ namespace sim {
 
 WorkPrecisionTable WorkPrecisionTable::parse(const QString& csv_text) {
   WorkPrecisionTable t;
-  const QStringList lines = csv_text.split('\n', Qt::SkipEmptyParts);
+  QStringList lines = csv_text.split('\n', Qt::SkipEmptyParts);
+  if (lines.isEmpty()) return t;
+  // The version line (format 3 on), else the version the header's columns imply.
+  int version = work_precision_format::version_in(lines.front().trimmed().toStdString());
+  if (version < 0 || version > work_precision_format::kVersion) return t;
+  if (version > 0) lines.removeFirst();
   if (lines.isEmpty() || !lines.front().startsWith("dt_s,speedup,wall_s,")) return t;
   const QStringList header = lines.front().trimmed().split(',');
+  if (version == 0) {
+    std::vector<std::string> columns;
+    for (const QString& c : header) columns.push_back(c.toStdString());
+    version = work_precision_format::version_from_header(columns);
+  }
   const int dt = header.indexOf("dt_s"), s = header.indexOf("speedup"), ratio = header.indexOf("wall_over_reference"),
             stable = header.indexOf("stable"), err = header.indexOf("largest_err"),
             noise = header.indexOf("largest_x_noise"), kind = header.indexOf("kind");
-  const int draws = header.indexOf("draws");  // since session 10; older tables ran each setting once
-  const int rule = header.indexOf("draw_rule");  // since session 11; before, rows were the worst draw
+  const int draws = version >= 2 ? header.indexOf("draws") : -1;
+  const int rule = version >= 3 ? header.indexOf("draw_rule") : -1;
   if (std::min({dt, s, ratio, stable, err, noise, kind}) < 0) return t;
+  if ((version >= 2 && draws < 0) || (version >= 3 && rule < 0)) return t;
   for (int k = 1; k < lines.size(); ++k) {
     if (lines[k].startsWith('#')) continue;
     const QStringList f = lines[k].trimmed().split(',');
@@ -36,8 +49,9 @@ WorkPrecisionTable WorkPrecisionTable::parse(const QString& csv_text) {
     r.largest_err = f[err].toDouble();  // "nan" for a run the watchdog stopped
     r.largest_x_noise = f[noise].toDouble();
     r.replica = f[kind] == "replica";
-    if (draws >= 0) r.draws = std::max(1, f[draws].toInt());
-    r.errors_of_mean = rule >= 0 && f[rule] == "mean";
+    // Version 1: one run per row; version 2: the worst of its draws; version 3: as it says.
+    if (version >= 2) r.draws = std::max(1, f[draws].toInt());
+    r.errors_of_mean = version >= 3 && f[rule] == "mean";
     if (!(ok[0] && ok[1] && ok[2] && ok[3])) return {};
     t.rows_.push_back(r);
   }

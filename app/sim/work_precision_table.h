@@ -16,13 +16,15 @@ struct WorkPrecisionRow {
   double largest_x_noise = 0;  // the same as a multiple of each statistic's noise floor
   bool stable = true, replica = false;
   int draws = 1;  // runs of this setting from different replicas' packings
-  // How the draws made the errors: those of their mean (since session 11), or the worst draw's.
+  // How the draws made the errors: those of their mean, or the worst draw's (format versions in
+  // work_precision_format.h).
   bool errors_of_mean = false;
 };
 
 class WorkPrecisionTable {
  public:
-  // Parses bench_work_precision's CSV; rows it cannot read make the table empty.
+  // Parses bench_work_precision's CSV of any format version up to work_precision_format::kVersion;
+  // a newer version, or rows it cannot read, make the table empty.
   static WorkPrecisionTable parse(const QString& csv_text);
   static const WorkPrecisionTable& builtin();  // :/data/work_precision.csv
 
@@ -30,12 +32,10 @@ class WorkPrecisionTable {
   const std::vector<WorkPrecisionRow>& rows() const { return rows_; }
   // The fastest stable setting with every statistic within `multiple` times its noise floor.
   std::optional<WorkPrecisionRow> fastest_within_noise(double multiple = 1.0) const;
-  // Why 2 is the next tier: in session 10's table (cheap settings run three times, each row its
-  // worst run) no setting was within the floor, and within 2 x of it the worst runs missed the
-  // mean D2min by up to about 10 % and the flow stress by up to 3 %, at under 1 % of the
-  // reference's time, which is what an interactive default needs. (Until session 10 this was
-  // 1.5, for tables of single runs.) Since session 11 a row is the mean of its runs, and the
-  // fastest setting within the floor itself is the default; this tier is the fallback.
+  // The next tier when no setting is within the floor: within 2 x of it, the cheap settings'
+  // worst runs missed the mean D2min by up to about 10 % and the flow stress by up to 3 %, at
+  // under 1 % of the reference's time, which is what an interactive default needs
+  // (bench_work_precision --draw-rule worst re-measures it).
   static constexpr double kNearNoiseMultiple = 2.0;
   // The fastest stable setting whose largest relative error is at most `fraction`.
   std::optional<WorkPrecisionRow> fastest_within(double fraction) const;

@@ -1,5 +1,5 @@
 // Live plots in the study's units: stress-strain with the current point marked, F_bar, kappa,
-// and the fraction of grains asleep (the exact saving of model.md §5) against strain.
+// and the fraction of grains asleep (the exact saving of docs/model.md §5) against strain.
 // Samples arrive in batches (~10 per second); one coalesced replot per batch.
 #pragma once
 #include <QWidget>

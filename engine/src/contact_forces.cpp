@@ -1,4 +1,4 @@
-// Grain-grain and grain-bar contact forces (model.md §3): the pair loop over the list, the
+// Grain-grain and grain-bar contact forces (docs/model.md §3): the pair loop over the list, the
 // blocked sum of a threaded step, the bars. The law of one pair is in contact_law.h.
 #include <algorithm>
 #include <cmath>
@@ -132,12 +132,13 @@ __attribute__((target("avx2"))) void scatter_pairs_wide(const ContactLaw& law, P
 #endif
 
 // Which compiled pair loop serves this World's step: AVX2 or not, and its ListForm by the
-// list's length (measured in the README, Benchmarks, sessions 16 and 17). The select of the
-// shear's sign: 3-4 % slower in the study's N = 1000 creep (2400 pairs), 1.13-1.16x faster at
-// N = 16000 (39000 pairs). The touching pairs first: in AVX2 lanes the step at N = 64000 (157000
-// pairs) 1.2x faster on one thread and 1.02-1.04x on two, but 1.2x slower at 16000 and on 78000
-// pairs of a 16000-like flow, so from 100000 pairs on; in scalar code, slower on two threads at
-// 64000 (each core has its own predictor), so by the pairs per core. All forms, the same bits.
+// list's length. The branch predictor learns a short list's shear signs from one step to the
+// next and cannot hold a long list's, so the sign by a select pays from 8192 pairs on (about
+// N = 3500); the touching pairs found first, in AVX2 lanes, pay from 100000 pairs on (about
+// N = 40000), and in scalar code by the pairs per core (each core has its own predictor).
+// `bench_threads --state flow_<n>.h5` and `bench_engine --n 1000,16000,64000 --states DIR`
+// re-measure the thresholds (World::set_sign_by_select_from, set_touching_first_from). All
+// forms give the same bits (tst_determinism::pairLoopFormsKeepTheBits).
 struct PairLoopCode {
   bool wide;
   ListForm form;
@@ -318,9 +319,8 @@ bool World::Impl::blocked_order() {
     t.spill_end.resize(size_t(blocks));
     for (int b = 0; b < blocks; ++b) t.spill_end[b] = std::min(g.size(), (b + 1) * force_block);
     t.reach_ok = true;
-    // The list is sorted by i, so i's block only moves forward: no division per pair (force_block
-    // is not a constant; three integer divisions per pair cost each run of steps, which redoes
-    // this in its slots, about 6 of its 40 us of set-up at N = 1000 in session 19).
+    // The list is sorted by i, so i's block only moves forward: no division per pair
+    // (force_block is not a constant, and each run of steps redoes this in its slots).
     int b = 0;           // blocks whose pairs have started
     int block_of_i = -1;  // the block of the current i, [block_end - force_block, block_end)
     int block_end = 0;

@@ -1,4 +1,4 @@
-// The contact law of one grain pair (model.md §3): linear normal spring, Cundall-Strack
+// The contact law of one grain pair (docs/model.md §3): linear normal spring, Cundall-Strack
 // tangential spring with Coulomb cap, torques with a consistent lever arm. Only the pair loop
 // (contact_forces.cpp) includes it.
 #pragma once
@@ -53,7 +53,7 @@ template <bool kSignBySelect>
   return -kt * us;
 }
 
-// The contact law of one pair (model.md §3), with its shear history in the pair. Returns false
+// The contact law of one pair (docs/model.md §3), with its shear history in the pair. Returns false
 // (and drops the history) when the pair is not in contact; otherwise its PairForce.
 struct ContactLaw {
   double kn, kt, mu_over_kt, dt, gamma;

@@ -18,7 +18,7 @@ struct GrainState {
   std::vector<double> mass;          // (kg)
   std::vector<double> inv_mass;      // (1/kg)
   std::vector<double> inv_inertia;   // 1 / (m R^2 / 2) (1/(kg m^2))
-  // The substrate rule's per-grain constants (model.md §3), fixed by the parameters: computed
+  // The substrate rule's per-grain constants (docs/model.md §3), fixed by the parameters: computed
   // once (World::Impl::init_from) rather than with a division per grain per step.
   std::vector<double> friction_force;   // m g mu (N)
   std::vector<double> friction_torque;  // T_max = (2/3) m g mu R (N m)

@@ -41,9 +41,9 @@ enum class Mode { Read, ReadWrite, Create, CreateLog };
 Handle open_file(const std::string& path, Mode mode);
 // From here on HDF5 writes the file's metadata in dependency order (single-writer/multiple-
 // reader mode), so that a kill at any moment, even inside a flush, leaves a file whose complete
-// frames all read back. Without it a kill inside a flush once left the chunk index of a dataset
-// half written (tst_crash_safety, sessions 4 and 9). Needs a CreateLog file, or one reopened
-// from it; returns false (and changes nothing) for a file of the 1.8 format, written before.
+// frames all read back; without it a kill inside a flush can leave a dataset's chunk index half
+// written (tst_crash_safety kills runs at random moments). Needs a CreateLog file, or one
+// reopened from it; returns false (and changes nothing) for a file of the 1.8 format.
 bool start_swmr_write(const Handle& file);
 void flush(const Handle& file);
 

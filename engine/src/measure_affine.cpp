@@ -1,4 +1,4 @@
-// Falk-Langer local affine fit (Falk & Langer 1998; Shimizu, Ogata & Li 2007), model.md §4:
+// Falk-Langer local affine fit (Falk & Langer 1998; Shimizu, Ogata & Li 2007), docs/model.md §4:
 // J = Y X^-1 with X = sum d d^T, Y = sum d' d^T over neighbours within R_c at the earlier frame;
 // D2min = (1/N_i) sum |d' - J d|^2; eta = (J^T J - I)/2, eta_s = sqrt(Tr[(eta - eta_m I)^2]/2).
 #include <cmath>

@@ -1,4 +1,4 @@
-// Bar position, time intervals, mean speed, flow stress, and kappa (model.md §4).
+// Bar position, time intervals, mean speed, flow stress, and kappa (docs/model.md §4).
 #include <cmath>
 
 #include "pillar/measure.h"

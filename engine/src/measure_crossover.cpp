@@ -1,4 +1,4 @@
-// The ballistic-to-diffusive crossover fit (model.md §4). The (eta_s, D2min/R^2) cloud spans
+// The ballistic-to-diffusive crossover fit (docs/model.md §4). The (eta_s, D2min/R^2) cloud spans
 // decades and is heavy-tailed, so (our choice) it is reduced to log-spaced bins of eta_s
 // (6 per decade, at least 5 points each): mean eta_s, mean D2min and the standard error of that
 // mean. The model is fitted to the bin means with residuals divided by their standard errors,

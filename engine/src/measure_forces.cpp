@@ -1,4 +1,4 @@
-// Contact forces per grain (model.md §4), recomputed from positions and the shear history of the
+// Contact forces per grain (docs/model.md §4), recomputed from positions and the shear history of the
 // frame with the engine's contact law: F_n = k_n delta, F_t = -k_t u (2 k_n, 2 k_t on bars). The
 // substrate friction is the difference between the frame's total force and the contact force.
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Radial distribution function around small and around large grains (model.md §4).
+// Radial distribution function around small and around large grains (docs/model.md §4).
 #include <cmath>
 
 #include "pair_search.h"

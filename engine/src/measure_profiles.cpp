@@ -1,4 +1,4 @@
-// Pillar boundary and the contact pressure along the top bar (model.md §4, size effects).
+// Pillar boundary and the contact pressure along the top bar (docs/model.md §4, size effects).
 #include <algorithm>
 #include <cmath>
 

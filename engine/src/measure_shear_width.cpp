@@ -1,4 +1,4 @@
-// Width of the strongest shear line in a J2 field (model.md §4, our choice of method):
+// Width of the strongest shear line in a J2 field (docs/model.md §4, our choice of method):
 //  1. Line search: for line angles 25..65 and 115..155 degrees from the horizontal (within 20
 //     degrees of +-45 to the vertical compression axis), in 1-degree steps, bin the grains by
 //     signed distance s from a line through the pillar centre (bins of D/2) and take the angle

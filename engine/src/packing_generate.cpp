@@ -1,4 +1,4 @@
-// The O'Hern protocol (model.md §2) with the coarse-to-fine expansion search (our choice,
+// The O'Hern protocol (docs/model.md §2) with the coarse-to-fine expansion search (our choice,
 // allowed by §2.5): expansions guided by the pressure's linear vanishing at jamming, each aiming
 // a quarter of the way to it, then bisection of the box size until a jammed state (p > target)
 // and an unjammed one (p <= target) are at most `expansion_resolution` apart. The unjammed one,
@@ -28,7 +28,7 @@ struct Trial {
   double pressure;
 };
 
-// (our choice, within the coarse-to-fine search of model.md §2.5) The search decides jammed or
+// (our choice, within the coarse-to-fine search of docs/model.md §2.5) The search decides jammed or
 // not on states minimised to kSearchTolerance, and only the packing itself (the unjammed end of
 // the final bracket) is minimised on to the study's 1e-12. Why: near jamming those last five decades
 // of tolerance is nearly all of the cost (at N = 64000, 825000 FIRE iterations for one state at
@@ -154,8 +154,8 @@ Packing generate_packing(const PackingOptions& opt, double d_large_m, const Prog
       // Aim at a quarter of the way to phi_J's pressure, not at phi_J itself: a jammed state
       // expanded to just above jamming relaxes by slow avalanches (at N = 4000 one such
       // minimisation took 328000 FIRE iterations, 90 % of the run), while quarter steps keep
-      // each minimisation a small perturbation until the last state above jamming. The same end
-      // condition; N = 4000 went 30.6 -> 7.6 s and N = 16000 took 144 s (bench_packing).
+      // each minimisation a small perturbation until the last state above jamming, with the
+      // same end condition (`bench_packing --n 4000,16000` times the search).
       const double phi_aim = phi_j + kAimFraction * (phi - phi_j);
       if (phi_j > 0 && phi_j < phi) step = std::clamp(std::sqrt(phi / phi_aim) - 1, 1e-5, 0.02);
     }

@@ -1,4 +1,4 @@
-// The periodic soft-disc system of the packing stage (model.md §2), in units of D and eps.
+// The periodic soft-disc system of the packing stage (docs/model.md §2), in units of D and eps.
 // Pair potential U(r) = eps[(s/r)^12 - 2 (s/r)^6] + eps for r < s (shifted by +eps so that it
 // vanishes beyond contact; forces are unchanged), s = r_i + r_j.
 #pragma once

@@ -10,10 +10,8 @@
 // summed into locals that no other thread reads (each thread computes the bar's place for its
 // own substrate stage; the step count and the bar are set after the run). When one thread's
 // grains hold all of near_top (the top rows, on the last thread), that thread sums F_bar itself,
-// in the same order, and hands thread 0 the one number beside its displacement. Thread 0 reading
-// those forces, in lines the other thread writes again in the next step, cost that thread about
-// 500 of its 25000 cycles per step at N = 1000 (session 24, two threads in the study's flow at
-// strain 0.2: 12.37 -> 12.06-12.15 ns per grain-step, the builds alternating). A later thread does
+// in the same order, and hands thread 0 the one number beside its displacement: thread 0 reading
+// those forces would pull lines that the other thread writes again in the next step. A later thread does
 // the substrate stage of the grains no earlier thread's pairs reach before it waits at the gate
 // for those pairs, and the rest after.
 //
@@ -32,14 +30,10 @@ namespace {
 // The grains [i0, i1) that an earlier thread's pairs have just read: their lines are in that
 // thread's cache, and the substrate stage writes them next (the spills' sums, the rule and the
 // kicks, the drift). A write to a line another core holds waits for that core to give it up,
-// and those waits came one after another: at N = 1000 the 40-90 reached grains cost the later
-// thread 2700-3100 cycles a step, about 40 a grain against 7 for its others (session 24). So
-// every such line is asked for at once, for writing (PREFETCHW; a hint, which changes no result,
-// and a no-op on CPUs without it), as soon as the gate says the earlier pairs are done with
-// them: two threads in the study's flow at strain 0.2 12.05-12.25 -> 11.28-11.39 ns per
-// grain-step, the builds alternating (in its creep at strain 0.04, no sleepers, 9.36-9.47 ->
-// 9.18-9.19), the same bits. Prefetching the earlier thread's spills for reading as well, or the
-// grains of later threads that a thread's pairs read, gained nothing.
+// and one write after another would wait in turn. So every such line is asked for at once, for
+// writing (PREFETCHW; a hint, which changes no result, and a no-op on CPUs without it), as soon
+// as the gate says the earlier pairs are done with them. `bench_threads --state run.h5` measures
+// two threads on the study's frames (docs/benchmarks.md).
 void claim_for_writing(const GrainState& g, int i0, int i1) {
 #if defined(__x86_64__)
   constexpr std::size_t kLine = 64;

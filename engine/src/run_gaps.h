@@ -4,11 +4,11 @@
 // Why: the streams of a thread that cannot be turned inward (per_grain_order.h), such as the pair
 // loop over i and the zeroing of each block's sums, end at the next thread's first grains, and
 // the CPU's prefetchers read on into them. Those lines then move between the cores every step.
-// At N = 1000 the later thread's grains just above the boundary cost about ten times what the
-// others cost in the substrate lanes (session 18, README Benchmarks), and one free block of 128
-// slots there made two threads 1.11-1.14x faster. No thread owns a free block, and nothing
-// reads or writes it during the run. The pair list gets a gap of its own before each thread's
-// pairs (pairs of the free block, never computed): another 1.01-1.05x.
+// At N = 1000 the later thread's grains just above the boundary cost several times what the
+// others cost in the substrate lanes; a free block of slots there keeps the streams apart
+// (`bench_threads` row `two_threads_no_gaps` against `two_threads` measures it). No thread owns
+// a free block, and nothing reads or writes it during the run. The pair list gets a gap of its
+// own before each thread's pairs (pairs of the free block, never computed).
 //
 // Only the indices move: every grain keeps its values, every pair its history and its order in
 // the list, every block its pairs in the same order, so the sums and the trajectory are the same

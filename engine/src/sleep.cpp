@@ -1,4 +1,4 @@
-// Sleeping grains (model.md §5): the exact saving. A grain that stuck to the substrate last step
+// Sleeping grains (docs/model.md §5): the exact saving. A grain that stuck to the substrate last step
 // (v = 0, omega = 0 and, after the sticking rule, F = 0 and T = 0) does not move in this step's
 // drift. If every grain it touches now or touched before this drift stuck too, and it does not
 // touch the top bar (which moves every step), each of its contacts sees the same overlap and
@@ -35,10 +35,10 @@ bool stuck_after_step(const GrainState& g, int i) {
 // Whether a stuck grain's pair with a grain m that moved in this step's drift touches now, or
 // may have touched before the drift: m moved by dt |v_m| (v still holds the drift's velocity),
 // so a pair that touched then is now closer than R_i + R_j + dt |v_m|. A contact that just
-// ended changes the stuck grain's force as surely as one that goes on (session 9 found a run
-// where only the contacts touching now woke their grains, and a sleeper kept a force it no
-// longer had). The relative margin covers the rounding of the drift; waking a grain that could
-// have slept only costs time.
+// ended changes the stuck grain's force as surely as one that goes on: a sleeper woken only by
+// the contacts touching now would keep a push it no longer has
+// (tst_sleeping::aContactThatEndsWakesItsStuckGrain). The relative margin covers the rounding
+// of the drift; waking a grain that could have slept only costs time.
 bool touches_or_touched(const GrainState& g, const Pair& c, int m, double dt) {
   const double dx = g.x[c.i] - g.x[c.j], dy = g.y[c.i] - g.y[c.j];
   const double moved = dt * std::sqrt(g.vx[m] * g.vx[m] + g.vy[m] * g.vy[m]);

@@ -2,12 +2,12 @@
 // without sleeping grains. Every option gives the same trajectory, bit for bit (the force sum
 // runs in the same blocks on any thread count, and sleeping is exact), so the choice is only
 // about speed, and it cannot be made once:
-// - on a VM the host lends the second vCPU when it is idle and takes it back when it is not (in
-//   session 7, two threads at N = 1000 were 1.75x faster than one in one round and 1.5x slower
-//   half an hour later);
-// - sleeping pays only when most grains sleep: in the study's protocol at N = 1000, with 47-71 %
-//   asleep, the step with sleepers was 1.4x slower than the plain one (session 9, bench_sleep),
-//   and sleepers held the awake grains below the pool's threshold, so two cores ran one thread.
+// - on a VM the host lends the second vCPU when it is idle and takes it back when it is not, so
+//   two threads at N = 1000 may be much faster than one and, minutes later, slower
+//   (`bench_host` shows what the host lends at the moment);
+// - sleeping pays only when most grains sleep: with about half the grains asleep the step with
+//   sleepers can be slower than the plain one (`bench_sleep --state run.h5` measures it), and
+//   sleepers can hold the awake grains below the pool's threshold.
 // So World::advance times each chunk, keeps a smoothed cost per step of each option, runs the
 // cheapest, and now and then runs another once to see whether that has changed: after 16
 // chunks, and after twice as many each time the probe confirms the choice, up to 256; a probe
@@ -15,8 +15,8 @@
 // option measured longest ago. The option in use is re-timed every chunk, so one that turns slow
 // is left at once. Two options that cost the same (the pool with and without sleeping while too
 // few grains sleep to skip any) still swap places on the noise, but that swap keeps the interval:
-// restarting it at 16 each time brought the probes of one thread back every 16-32 chunks
-// (session 19; in tst_step_choice's tie, 34 chunks of 2000 on one thread against 8).
+// restarting it at 16 each time would bring the probes of a slower option back every 16-32
+// chunks (tst_step_choice::tiesDoNotBringTheProbesBack).
 #pragma once
 #include <algorithm>
 #include <array>

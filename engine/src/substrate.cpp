@@ -1,4 +1,4 @@
-// Grain-substrate friction with the sticking rule (model.md §3), applied to the summed contact
+// Grain-substrate friction with the sticking rule (docs/model.md §3), applied to the summed contact
 // forces, then the second half kick of velocity Verlet and the first-order rotation update.
 #include <algorithm>
 #include <cmath>
@@ -196,7 +196,7 @@ double World::Impl::substrate_slice(int i0, int i1, int slice, bool ahead, const
   // Sleepers stick again (sleep.cpp): their sums are partial (pairs of two sleepers were
   // skipped), so they are set to the zero force of sticking; with v = 0 and omega = 0 they take
   // the rule's sticking branch and end as they were, bit for bit. The lanes over all grains beat
-  // a scalar pass over the awake list even with 61 % asleep (session 9).
+  // a scalar pass over the awake list even with most grains asleep (`bench_sleep`).
   finish_force_sums(i0, i1, slice, place);
   if (any_asleep) {
     const unsigned char* sleeper = asleep.data();

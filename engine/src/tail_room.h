@@ -3,9 +3,9 @@
 // Each thread of a threaded step streams over its own part of every grain array, but the CPU's
 // prefetchers run past the end of a stream: a stream ending at the last grain of an array reads
 // on into whatever memory follows, which is usually the start of the next array, another
-// thread's grains, and their lines then move between the cores while both write them (session
-// 15: two threads each streaming its half of 16 arrays ran 1.2-2x slower than one alone, and at
-// the speed of one with 8 KB left free after each array and between the halves). The free room
+// thread's grains, and their lines then move between the cores while both write them (two
+// threads each streaming its half of 16 arrays run 1.2-2x slower than one alone, and at the
+// speed of one with 8 KB left free after each array and between the halves). The free room
 // after each array (4 KB here, enough in the engine's measurements) stops that overrun; the
 // per-grain stages stream each thread's part inward (per_grain_order.h) so that no stream ends
 // at another thread's grains.

@@ -45,10 +45,9 @@ void ThreadPool::run(const std::function<void(int)>& job) {
   std::lock_guard<std::mutex> serial(run_mutex_);
   pending_.store(int(workers_.size()), std::memory_order_relaxed);
   job_ = &job;
-  // A spinning worker sees the new generation with no lock taken: at N = 1000 a step hands out
-  // four jobs of a few microseconds each, and every lock handed between the cores cost about as
-  // much as the job saved (session 9: two threads 1.11x faster than one in a quasistatic
-  // pillar). The lock and the notification are only for workers that went to sleep; seq_cst
+  // A spinning worker sees the new generation with no lock taken: at N = 1000 a job holds a few
+  // microseconds of work, and a lock handed between the cores costs about as much as the job
+  // saves. The lock and the notification are only for workers that went to sleep; seq_cst
   // on both counters makes sure such a worker is either seen here or sees the new generation.
   generation_.fetch_add(1, std::memory_order_seq_cst);
   if (sleeping_.load(std::memory_order_seq_cst) > 0) {

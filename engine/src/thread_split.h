@@ -4,7 +4,7 @@
 // no bit (each block is summed in its own fixed order), so the runs may be moved freely, and
 // they are, by the clock: in the study's creeping pillar the work is not where the grains are
 // (the moving top costs more per grain than the resting bottom, and the grains are sorted in
-// rows, so one run held the top; session 11 saw the caller wait for the worker 17 % of a step).
+// rows, so an even split gives one thread the whole top).
 // Every kSampleEvery-th step each slice times its jobs; every kLookEvery sampled steps the runs
 // are redrawn so that each gets an equal share of the measured time, taking the cost per block
 // as even within each slice.
@@ -20,7 +20,7 @@ class ThreadSplit {
   static constexpr int kSampleEvery = 8;  // steps
   // Sampled steps from one redraw to the next: 1024 steps. A run of steps in one pool job
   // (pooled_run.cpp) ends at each redraw, and setting up a run (the free blocks of run_gaps.h)
-  // took about 60 us at N = 1000 in session 19, 3 % of the run when it was every 128 steps.
+  // costs tens of microseconds at N = 1000, a few per cent of a run of 128 steps.
   static constexpr int kLookEvery = 128;
 
   // An even split of `blocks` between `slices`; keeps the current runs if nothing changed.

@@ -5,6 +5,14 @@
 namespace pillar::layout {
 
 inline constexpr const char* kFormat = "pillarlab-trajectory";
+// /pillarlab's format_version (docs/file-formats.md): 1 has contact shear rows of 2 columns
+// (u_x, u_y) or 3 (with the signed length u_s), told apart by their shape; 2 has 3, always.
+inline constexpr long kFormatVersion = 2;
+inline constexpr long kOldestFormatVersion = 1;
+// Whether a file of `version` may have contact shear rows of `columns` columns.
+inline constexpr bool shear_columns_allowed(long version, unsigned long long columns) {
+  return version == 1 ? (columns == 2 || columns == 3) : columns == 3;
+}
 inline constexpr const char* kGrains = "/particles/grains";
 inline constexpr const char* kFrameComplete = "/pillarlab/frame_complete";
 inline constexpr const char* kContactCount = "/pillarlab/contacts/count";

@@ -21,6 +21,7 @@ struct TrajectoryReader::Impl {
   std::int64_t frames = 0;
   double width0 = 0, height0 = 0, bar_bottom = 0, bar_top0 = 0;
   std::string version;
+  long format_version = layout::kOldestFormatVersion;
   std::vector<std::int64_t> contact_offset;  // (frames + 1) first contact row of each frame
 
   Handle dataset(const std::string& p) const { return h5::open_dataset(file.get(), p); }
@@ -44,6 +45,13 @@ TrajectoryReader::TrajectoryReader(const std::string& path) : impl_(std::make_un
       throw not_ours(h5::has_attr(ours.get(), "format")
                          ? "format is '" + h5::read_attr_string(ours.get(), "format") + "'"
                          : "no format attribute");
+    if (h5::has_attr(ours.get(), "format_version"))
+      r.format_version = long(h5::read_attr_int(ours.get(), "format_version"));
+    if (r.format_version < layout::kOldestFormatVersion || r.format_version > layout::kFormatVersion)
+      throw FileError("'" + path + "' is a PillarLab trajectory of format version " +
+                      std::to_string(r.format_version) + "; this PillarLab reads versions " +
+                      std::to_string(layout::kOldestFormatVersion) + " to " +
+                      std::to_string(layout::kFormatVersion) + " (a newer PillarLab wrote it)");
   }
   if (!h5::exists(f, "/h5md")) throw not_ours("no /h5md group");
   try {
@@ -80,6 +88,7 @@ const Params& TrajectoryReader::params() const { return impl_->params; }
 int TrajectoryReader::grain_count() const { return impl_->n; }
 std::int64_t TrajectoryReader::frame_count() const { return impl_->frames; }
 std::string TrajectoryReader::program_version() const { return impl_->version; }
+long TrajectoryReader::format_version() const { return impl_->format_version; }
 
 std::vector<std::int64_t> TrajectoryReader::frame_steps() const {
   std::vector<std::int64_t> v(impl_->frames);
@@ -148,7 +157,10 @@ WorldState TrajectoryReader::state(std::int64_t frame) const {
   const h5::Handle shear_set = r.dataset(layout::kContactShear);
   const std::vector<hsize_t> shape = h5::row_shape(shear_set.get());
   const size_t columns = shape.size() == 1 ? size_t(shape[0]) : 0;
-  if (columns != 2 && columns != 3) throw FileError("'" + r.path + "' has contact shear rows of an unknown shape");
+  if (!layout::shear_columns_allowed(r.format_version, columns))
+    throw FileError("'" + r.path + "' has contact shear rows of " + std::to_string(columns) +
+                    " columns, which format version " + std::to_string(r.format_version) +
+                    " does not allow");
   std::vector<double> shear(columns * size_t(count));
   h5::read_rows(r.dataset(layout::kContactPairs).get(), H5T_NATIVE_INT32, pairs.data(), hsize_t(first), hsize_t(count));
   h5::read_rows(shear_set.get(), H5T_NATIVE_DOUBLE, shear.data(), hsize_t(first), hsize_t(count));
@@ -156,7 +168,7 @@ WorldState TrajectoryReader::state(std::int64_t frame) const {
     const int i = pairs[2 * k], j = pairs[2 * k + 1];
     if (i < 0 || j <= i || j >= r.n) throw FileError("'" + r.path + "' has a contact with bad grain indices");
     const double* row = shear.data() + columns * size_t(k);
-    // Two columns: a file from before the signed length was stored (derived on restart).
+    // Two columns (format 1): the signed length is not stored, and a restart derives it.
     s.contacts.push_back({i, j, row[0], row[1], columns == 3 ? row[2] : NAN});
   }
   return s;

@@ -28,8 +28,8 @@ struct TrajectoryWriter::Impl {
   std::vector<Handle> observables;  // value datasets, in layout::kObservables order
   Handle sample_step, sample_time;
   std::int64_t frames = 0;
-  // Columns of the contact shear rows: 3 (ut_x, ut_y, signed length) since the signed length is
-  // stored; 2 in older files, which an append keeps.
+  // Columns of the contact shear rows: 3 (u_x, u_y, signed length) in new files; an append to a
+  // format 1 file keeps the file's columns (2 or 3).
   hsize_t shear_columns = 3;
 
   // Single-writer mode (h5::start_swmr_write) from the first frame or sample on: the settings
@@ -71,7 +71,7 @@ void write_header(hid_t f, const World& world) {
   h5::write_attr(params.get(), "program_version", std::string(version()));
   Handle ours = h5::create_group(f, "/pillarlab");
   h5::write_attr(ours.get(), "format", std::string(layout::kFormat));
-  h5::write_attr(ours.get(), "format_version", std::int64_t(1));
+  h5::write_attr(ours.get(), "format_version", std::int64_t(layout::kFormatVersion));
 }
 
 void create_datasets(hid_t f, hsize_t n) {

@@ -102,7 +102,8 @@ void World::Impl::init_from(const WorldState& s) {
   pairs.restore(s.contacts);
   for (Pair& c : pairs.pairs()) {
     if (!std::isnan(c.ut_signed)) continue;
-    // A file from before the signed length was stored: u lies along t = (-ny, nx) already.
+    // A format 1 file without the signed length (docs/file-formats.md): u lies along
+    // t = (-ny, nx) already, so its length signed by u·t is the signed length.
     const double dx = g.x[c.i] - g.x[c.j], dy = g.y[c.i] - g.y[c.j], r = std::hypot(dx, dy);
     const double along_t = r > 0 ? (-dy * c.ut_x + dx * c.ut_y) / r : 0.0;
     c.ut_signed = std::copysign(std::hypot(c.ut_x, c.ut_y), along_t);

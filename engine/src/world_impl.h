@@ -181,7 +181,7 @@ struct World::Impl {
     });
     deferred_pairs = nullptr;
   }
-  // Sleeping grains (model.md §5, exact; sleep.cpp). `forces_trusted`: the force arrays hold
+  // Sleeping grains (docs/model.md §5, exact; sleep.cpp). `forces_trusted`: the force arrays hold
   // the engine's own post-substrate sums of the last step (false for a fresh state or after an
   // edit), which is what lets a zero force and velocity mean "stuck". While any grain sleeps the
   // step skips the pairs of two sleepers; `moving` (did not stick last step: may wake a
@@ -238,7 +238,7 @@ struct World::Impl {
   std::int64_t steps_in_runs = 0;
   // A free block of slots between the threads' grains during a run (run_gaps.h; set_run_gaps),
   // up to this many grains: at N = 2000 and 4000 (flows at S = 1000, whose rebuilds end the runs
-  // early) the copies in and out cost as much as they saved or more (README, session 18).
+  // early) the copies in and out cost as much as they save or more (`bench_threads --n 2000`).
   bool run_gaps_on = true;
   int run_gaps_max_grains = 1500;
   std::unique_ptr<RunGaps> run_gaps;  // its spare arrays, kept from run to run

@@ -1,4 +1,4 @@
-// The step as a list of named stages (model.md §3), each timed into World::profile():
+// The step as a list of named stages (docs/model.md §3), each timed into World::profile():
 //   1. first half kick v += F dt / 2m and drift x += v dt (F from the previous step; inside
 //      World::advance done by the previous step's stage 4, and timed there);
 //   2. move the top bar to its place at the new step; rebuild neighbours if anything moved more
@@ -138,8 +138,8 @@ double World::Impl::kick_and_drift() {
     return kick_ahead_max_disp2;
   }
   // Every grain, sleepers too: a stuck grain (v = 0, F = 0) gets v += 0 and x += 0, the same bits
-  // as skipping it, and the four-lane loop over all grains was faster than a scalar one over
-  // the list of moving grains even with 61 % asleep (session 9, bench_sleep).
+  // as skipping it, and the four-lane loop over all grains is faster than a scalar one over
+  // the list of moving grains even with most grains asleep (`bench_sleep`).
   double slice_max[64] = {};
   for_grain_slices([&](int i0, int i1, int slice) { slice_max[slice] = kick_drift_range_max(i0, i1); });
   return *std::max_element(slice_max, slice_max + 64);

@@ -1,4 +1,4 @@
-// The real window under Xvfb (QOpenGLWidget needs a display: design.md): it runs a few hundred
+// The real window under Xvfb (QOpenGLWidget needs a display: docs/architecture.md): it runs a few hundred
 // steps and draws them; the screenshot is not blank; a bad parameter is refused in the panel.
 #include <QFileDialog>
 #include <QLineEdit>

@@ -76,8 +76,8 @@ class TstWorkPrecisionTable : public QObject {
     QVERIFY2(why.contains("2 x"), qPrintable(why));
   }
 
-  // Since session 10 a cheap setting runs several times (the `draws` column); in session 10's
-  // tables its errors are the worst draw's, and the estimate says so. Tables without the column
+  // Format version 2 (the `draws` column, no version line): a cheap setting runs several times
+  // and its errors are the worst draw's, and the estimate says so. Version 1 tables (no column)
   // read as one draw each.
   void drawsAreReadAndNamed() {
     const QString header = QString(kHeader).trimmed() + ",draws\n";
@@ -92,8 +92,8 @@ class TstWorkPrecisionTable : public QObject {
     QCOMPARE(sim::WorkPrecisionTable::parse(sample()).rows()[1].draws, 1);
   }
 
-  // Since session 11 the `draw_rule` column says how the draws made the errors: "mean" (the
-  // errors of their mean statistics) or "worst"; a table without it is session 10's, worst.
+  // Format version 3 (`draw_rule`) says how the draws made the errors: "mean" (the errors of
+  // their mean statistics) or "worst"; a version 2 table is worst.
   void drawRuleIsReadAndNamed() {
     const QString header = QString(kHeader).trimmed() + ",draws,draw_rule\n";
     const QString text = header + "1e-05,1,100,1,1,0.04,1,0.04,1,0.04,1,0.04,1,0.04,1,replica,1,mean\n"
@@ -105,9 +105,34 @@ class TstWorkPrecisionTable : public QObject {
     QVERIFY(!t.rows()[2].errors_of_mean);
     QVERIFY2(t.describe(2e-5, 30).contains("the mean of 3 runs"), qPrintable(t.describe(2e-5, 30)));
     QVERIFY2(t.describe(4e-5, 30).contains("the worst of 3 runs"), qPrintable(t.describe(4e-5, 30)));
-    const QString session10 = QString(kHeader).trimmed() + ",draws\n" +
-                              "2e-05,30,2,0.02,1,0.03,0.8,0.01,0.5,0.01,0.5,0.01,0.5,0.03,0.8,sweep,3\n";
-    QVERIFY(!sim::WorkPrecisionTable::parse(session10).rows()[0].errors_of_mean);
+    const QString version2 = QString(kHeader).trimmed() + ",draws\n" +
+                             "2e-05,30,2,0.02,1,0.03,0.8,0.01,0.5,0.01,0.5,0.01,0.5,0.03,0.8,sweep,3\n";
+    QVERIFY(!sim::WorkPrecisionTable::parse(version2).rows()[0].errors_of_mean);
+  }
+
+  // The version line, as bench_work_precision writes it, decides how the table is read: a
+  // version 3 table reads as it says, a version 2 line ignores a draw_rule column (version 2
+  // rows are the worst draw), a line that lacks a column its version needs, and a newer
+  // version, give no table.
+  void theVersionLineDecides() {
+    const QString header = QString(kHeader).trimmed() + ",draws,draw_rule\n";
+    const QString rows = "1e-05,1,100,1,1,0.04,1,0.04,1,0.04,1,0.04,1,0.04,1,replica,1,mean\n"
+                         "2e-05,30,2,0.02,1,0.03,0.8,0.01,0.5,0.01,0.5,0.01,0.5,0.03,0.8,sweep,3,mean\n";
+    const auto v3 = sim::WorkPrecisionTable::parse("# pillarlab-work-precision format 3\n" + header + rows);
+    QCOMPARE(int(v3.rows().size()), 2);
+    QVERIFY(v3.rows()[1].errors_of_mean);
+    QCOMPARE(v3.rows()[1].draws, 3);
+    const auto v2 = sim::WorkPrecisionTable::parse("# pillarlab-work-precision format 2\n" + header + rows);
+    QCOMPARE(int(v2.rows().size()), 2);
+    QVERIFY(!v2.rows()[1].errors_of_mean);
+    QCOMPARE(v2.rows()[1].draws, 3);
+    const auto v1 = sim::WorkPrecisionTable::parse("# pillarlab-work-precision format 1\n" + header + rows);
+    QCOMPARE(v1.rows()[1].draws, 1);
+    const QString no_rule = QString(kHeader).trimmed() + ",draws\n" +
+                            "2e-05,30,2,0.02,1,0.03,0.8,0.01,0.5,0.01,0.5,0.01,0.5,0.03,0.8,sweep,3\n";
+    QVERIFY(sim::WorkPrecisionTable::parse("# pillarlab-work-precision format 3\n" + no_rule).empty());
+    QVERIFY(sim::WorkPrecisionTable::parse("# pillarlab-work-precision format 4\n" + header + rows).empty());
+    QVERIFY(sim::WorkPrecisionTable::parse("# pillarlab-work-precision format x\n" + header + rows).empty());
   }
 
   // The quasistatic warning gets the measured error only for a setting measured exactly.

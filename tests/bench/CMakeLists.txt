@@ -13,6 +13,7 @@ add_executable(bench_sleep bench_sleep.cpp)
 target_link_libraries(bench_sleep PRIVATE pillar_engine)
 add_executable(bench_work_precision bench_work_precision.cpp)
 target_link_libraries(bench_work_precision PRIVATE pillar_report)
+target_include_directories(bench_work_precision PRIVATE ${PROJECT_SOURCE_DIR}/app/sim)  # work_precision_format.h
 add_executable(bench_layout bench_layout.cpp)
 target_link_libraries(bench_layout PRIVATE pillar_engine)
 add_executable(bench_threads bench_threads.cpp)
@@ -21,7 +22,7 @@ add_executable(bench_host bench_host.cpp)
 target_link_libraries(bench_host PRIVATE pillar_engine Threads::Threads)
 
 # Each program prints its options for --help and refuses one it does not know (before it runs
-# anything: a misspelt option used to start the default benchmark).
+# anything: a misspelt option must not start a benchmark that runs for minutes).
 foreach(bench bench_engine bench_analysis bench_render bench_packing bench_sleep bench_work_precision bench_layout
         bench_threads bench_host)
   add_test(NAME ${bench}_help COMMAND ${bench} --help)

@@ -1,7 +1,7 @@
 // bench_host: what the host lends this machine right now, to read next to any other benchmark's
 // figures. On this shared VM the two vCPUs are, by turns, two cores, the two threads of one core,
-// or threads whose core runs another guest's work too (session 19, README Benchmarks), and that
-// moves two threads at N = 1000 between 1.2x and 1.9x one thread. For each sample, with every
+// or threads whose core runs another guest's work too, and that moves two threads at N = 1000
+// between about 1.2x and 1.9x one thread. For each sample, with every
 // thread pinned to the first two CPUs the process may use ("cpu0" and "cpu1" below):
 //   round_trip_ns   an empty hand-over from one to the other and back (a cache line each way);
 //   roots_ms        eight independent chains of square roots, alone on each CPU, then on both at
@@ -17,17 +17,11 @@
 //   branches_ms_cpu0,branches_ms_cpu1
 // (together: the slower CPU's time; together_over_alone: roots together over the slower alone,
 // about 1 on two cores, about 2 on one core's two threads). Needs two CPUs.
-// Which columns follow the engine: scatter and branches. In session 20 one thread's step on the
-// study's creep frame moved between 21 and 34-45 ns per grain-step within seconds while the
-// roots, the stream and multiply-add chains said nothing was wrong; 80 samples on each vCPU, each
-// kernel timed right after 1000 steps (a test program): scatter 1.65-1.85x and branches
-// 1.64-1.67x between their fastest and slowest sample, each with a correlation of 0.69-0.72
-// with the step; the roots 1.04-1.07x (0.30-0.54), multiply-add chains 1.07-1.45x (0.21-0.64).
-// The host's other work takes this core's loads, stores and branch predictor, not its arithmetic.
-// bench_host itself, 25 samples each a second after 2000 steps on vCPU 0: scatter 1.94x,
-// branches 1.56x, roots 1.08x between fastest and slowest (the step 1.74x); the correlations
-// are weaker a second later (0.45, 0.09, 0.34): the host changes within seconds. So read scatter
-// and branches for the engine's phase (the lower, the faster), over several samples; the roots
+// Which columns follow the engine: scatter and branches. Timed right after stretches of the
+// engine's step, they move with the step (correlations of about 0.7) while the roots, the stream
+// and multiply-add chains barely move: the host's other work takes this core's loads, stores and
+// branch predictor, not its arithmetic, and it changes within seconds. So read scatter and
+// branches for the engine's phase (the lower, the faster), over several samples; the roots
 // for the clock; round_trip for two threads' hand-overs.
 // Usage: bench_host [--samples 5] [--pause-s 10]
 #include <algorithm>

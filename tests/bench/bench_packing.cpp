@@ -1,4 +1,4 @@
-// bench_packing: wall time of the jammed-packing generator (model.md §2) for each N, with the
+// bench_packing: wall time of the jammed-packing generator (docs/model.md §2) for each N, with the
 // trace of its minimisations on stderr. Prints CSV:
 //   n,seed,threads,wall_s,minimisations,area_fraction,pressure_eps_per_D2,peak_mb,
 //   packing_s,neighbour_p_eps_per_D2,neighbour_certified

@@ -1,4 +1,4 @@
-// bench_sleep: the saving and the exactness of sleeping grains (model.md §5) in plastic flow.
+// bench_sleep: the saving and the exactness of sleeping grains (docs/model.md §5) in plastic flow.
 // For each N: compress the pillar past yield (strain 0.02, bar speed-up 1000), then run the same
 // steps at the study's dt and v_c (or --speedup S) twice from that state, without and with
 // sleeping, and compare.

@@ -1,13 +1,13 @@
 // bench_threads: for each block size of the force sum, one thread, two threads on every step
 // with the even split of blocks, two threads with the split moved by the clock (thread_split.h,
 // the default), the same without runs of steps in one pool job (World::set_step_runs: each
-// step its own job, as before session 14), the same without the free block between the
-// threads' grains in a run (World::set_run_gaps, session 18; the engine uses it up to 1500
-// grains), and two threads chosen chunk by chunk by the clock
+// step its own job), the same without the free block between the threads' grains in a run
+// (World::set_run_gaps; the engine uses it up to 1500 grains), and two threads chosen chunk by
+// chunk by the clock
 // (World::set_adaptive_step, the default), and one thread pinned to each CPU of the process
 // (one_thread_on_cpu<c>), from the same state in interleaved rounds, so that all see the same
 // load on this shared machine. The pinned rows matter on a VM: its vCPUs need not be equally
-// fast (in session 15 one ran the engine 1.35x slower than the other), and two threads can at
+// fast (one may run the engine over 1.3x slower than the other), and two threads can at
 // best add the two rates, which stderr prints as the ideal two-thread figure. The
 // trajectories of one block size must be the same bits: max_dx_D is each variant's largest
 // position difference from that block's one thread, in D (0 when they agree). Another block

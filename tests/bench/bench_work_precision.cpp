@@ -1,4 +1,4 @@
-// bench_work_precision: run time against error for the two approximate levers of model.md §5, a
+// bench_work_precision: run time against error for the two approximate levers of docs/model.md §5, a
 // larger time step dt and the bar speed-up S, on the N = 1000 pillar (sleeping on: it is exact).
 //
 // The reference is the study's dt and v_c (S = 1). The dynamics are chaotic, so runs are
@@ -26,11 +26,9 @@
 // replicas. Delete the directory after a change to the model or to the statistics.
 // --draws K: a setting that costs at most a fifth of the reference (dt S >= 5 dt_study) runs K
 // times, from the packings of replicas 0 .. K-1, and its row gives their mean wall time.
-// --draw-rule mean|worst: how the draws make the row's errors. mean (the default, since session
-// 11): the errors of the draws' mean statistics (curve bin by bin, edges slab by slab), the
+// --draw-rule mean|worst: how the draws make the row's errors. mean (the default): the errors of the draws' mean statistics (curve bin by bin, edges slab by slab), the
 // setting's own statistics with the scatter of one run averaged down. worst: for each statistic
-// the largest error of any draw, so a row is within the floor only if every draw is (session
-// 10). A setting no different from the reference would rarely pass that: the floor is the
+// the largest error of any draw, so a row is within the floor only if every draw is. A setting no different from the reference would rarely pass that: the floor is the
 // largest of the replicas' errors, and the worst of K draws in four statistics at once lies
 // above it more often than not. The run prints this for both rules, measured on the replicas
 // themselves ("the rule on the reference itself"); a single draw lands on either side of the
@@ -52,6 +50,7 @@
 #include "plot_figure.h"
 #include "protocol_result_file.h"
 #include "protocol_run.h"
+#include "work_precision_format.h"
 
 namespace {
 
@@ -234,9 +233,7 @@ int write_outputs(const std::vector<Row>& rows, int n, double strain, const std:
                      x_noise(e.d2min, floor.d2min)});
   };
   std::ofstream csv(out + ".csv");
-  const char* header =
-      "dt_s,speedup,wall_s,wall_over_reference,stable,curve_err,curve_x_noise,flow_err,flow_x_noise,"
-      "shape_err,shape_x_noise,d2min_err,d2min_x_noise,largest_err,largest_x_noise,kind,draws,draw_rule\n";
+  const std::string header = work_precision_format::version_line() + "\n" + work_precision_format::kHeader + "\n";
   csv << header;
   std::cout << header;
   const Row* fastest_floor = nullptr;
@@ -337,16 +334,27 @@ std::vector<Row> read_rows(const std::string& file) {
   std::ifstream in(file);
   std::vector<Row> rows;
   std::string line;
-  if (!std::getline(in, line) || line.rfind("dt_s,speedup,wall_s,", 0) != 0) return rows;
+  if (!std::getline(in, line)) return rows;
+  // The version line (format 3 on), else the version the header's columns imply.
+  int version = work_precision_format::version_in(line);
+  if (version < 0 || version > work_precision_format::kVersion) return rows;
+  if (version > 0 && !std::getline(in, line)) return rows;
+  if (line.rfind("dt_s,speedup,wall_s,", 0) != 0) return rows;
+  if (version == 0) {
+    std::vector<std::string> columns;
+    std::stringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) columns.push_back(cell);
+    version = work_precision_format::version_from_header(columns);
+  }
   while (std::getline(in, line)) {
     std::vector<std::string> f;
     std::stringstream cells(line);
     for (std::string cell; std::getline(cells, cell, ',');) f.push_back(cell);
     if (f.size() < 16) continue;
     auto num = [&](int k) { return std::strtod(f[k].c_str(), nullptr); };
-    const int draws = f.size() > 16 ? std::max(1, std::atoi(f[16].c_str())) : 1;
-    // Tables before session 11 have no draw_rule: their rows were the worst draw.
-    const DrawRule rule = f.size() > 17 && f[17] == "mean" ? DrawRule::Mean : DrawRule::Worst;
+    const int draws = version >= 2 && f.size() > 16 ? std::max(1, std::atoi(f[16].c_str())) : 1;
+    // Versions 1 and 2 have no draw_rule: their rows were the worst draw.
+    const DrawRule rule = version >= 3 && f.size() > 17 && f[17] == "mean" ? DrawRule::Mean : DrawRule::Worst;
     rows.push_back({num(0), num(1), num(2), num(4) != 0, Errors{num(5), num(7), num(9), num(11)}, f[15] == "replica",
                     draws, rule});
   }

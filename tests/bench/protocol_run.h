@@ -1,5 +1,5 @@
 // One compression of the pillar to a target strain, with the statistics the work-precision
-// benchmark compares (model.md §4-5): the stress-strain curve, the average flow stress, the
+// benchmark compares (docs/model.md §4-5): the stress-strain curve, the average flow stress, the
 // boundary shape at the end and the mean D2min over windows in the flow.
 #pragma once
 #include <algorithm>

@@ -1,4 +1,4 @@
-// The packing checks of model.md §2.7, shared by the fast (N = 1000) and slow (N = 4000) tests.
+// The packing checks of docs/model.md §2.7, shared by the fast (N = 1000) and slow (N = 4000) tests.
 #pragma once
 #include <QtTest>
 

@@ -1,4 +1,4 @@
-// Analytic checks of the grain-grain contact law (model.md §6): elastic head-on rebound with the
+// Analytic checks of the grain-grain contact law (docs/model.md §6): elastic head-on rebound with the
 // harmonic contact duration and exact momentum balance; tangential force k_t u up to mu_g F_n.
 #include <QtTest>
 
@@ -92,7 +92,7 @@ class TstContactAnalytic : public QObject {
     QVERIFY2(saturated, "the test never reached Coulomb sliding");
   }
 
-  // model.md §3: u_t is rotated into the current tangent line with its length restored. A
+  // docs/model.md §3: u_t is rotated into the current tangent line with its length restored. A
   // history set at 60 degrees to the tangent (a contact whose normal turned under it) must give
   // |F_t| = k_t |u|, not the k_t |u| cos 60 of a bare projection, with the sign of u . t; for
   // both lever arms. The grains move at 1e-9 m/s, so the slip adds ~1e-14 m to |u| = 2e-6 m.

@@ -1,4 +1,4 @@
-// Energy checks (model.md §6): with mu = mu_g = 0 the total energy is conserved with an error
+// Energy checks (docs/model.md §6): with mu = mu_g = 0 the total energy is conserved with an error
 // falling as dt^2; with friction on, the energy never rises above what the bar has put in.
 #include <QtTest>
 

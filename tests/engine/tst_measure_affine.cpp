@@ -1,4 +1,4 @@
-// The Falk-Langer affine fit (model.md §4 and §6): an imposed affine map is recovered exactly,
+// The Falk-Langer affine fit (docs/model.md §4 and §6): an imposed affine map is recovered exactly,
 // a rotation gives zero strain, simple and pure shear give the analytic eta_s, and noise of known
 // variance gives the expected D2min within its statistical error.
 #include <QtTest>

@@ -1,4 +1,4 @@
-// The jammed packing (model.md §2): the checks of §2.7 for N = 1000, and reproducibility.
+// The jammed packing (docs/model.md §2): the checks of §2.7 for N = 1000, and reproducibility.
 #include <QtTest>
 
 #include "packing_checks.h"

@@ -1,4 +1,4 @@
-// Slow: the packing checks of model.md §2.7 for N = 4000, and the engine's memory on that pillar.
+// Slow: the packing checks of docs/model.md §2.7 for N = 4000, and the engine's memory on that pillar.
 #include <QtTest>
 
 #include "packing_checks.h"
@@ -20,7 +20,7 @@ class TstPackingLarge : public QObject {
     qInfo("N = 4000: phi %.5f, %d minimisations, %.1f s", pk.area_fraction, pk.minimisations,
           t.elapsed() / 1000.0);
     check_packing(pk, D);
-    // Issue 5's target for the engine: under 1 KB per grain once the pair list is built and the
+    // The engine's memory target: under 1 KB per grain once the pair list is built and the
     // bar is loading the pillar (the count covers every array of the world, see memory_bytes).
     pillar::Params p;
     p.n_grains = opt.n;

@@ -1,4 +1,4 @@
-// Sleeping grains (model.md §5): a stuck grain touching only stuck grains is skipped. It must be
+// Sleeping grains (docs/model.md §5): a stuck grain touching only stuck grains is skipped. It must be
 // woken by whatever would change its force, change no result at all (bit for bit), and keep
 // every exactness promise of the engine (restart, skin, threads) while grains sleep.
 #include <QtTest>
@@ -111,9 +111,9 @@ class TstSleeping : public QObject {
   }
 
   // A faster compression (S = 200), where grains that move leave stuck ones: a contact that
-  // ends changes the stuck grain's force as much as one that goes on, so it must wake it. Until
-  // session 9 only contacts touching after the drift woke their grains, and this run left the
-  // plain one at step 1119 (a sleeper kept a push it no longer had). Also sleeping switched off
+  // ends changes the stuck grain's force as much as one that goes on, so it must wake it. Were
+  // only the contacts touching after the drift to wake their grains, this run would leave the
+  // plain one at step 1119 (a sleeper keeping a push it no longer has). Also sleeping switched off
   // and on every 1000 steps, as the clock does (World::set_adaptive_step), keeps the bits.
   void aContactThatEndsWakesItsStuckGrain() {
     const pillar::Params p = scenes::fast_compression(300, 200);

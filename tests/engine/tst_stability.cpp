@@ -1,4 +1,4 @@
-// Numerical stability under stress (issue 5): time steps up to and past the stability limit,
+// Numerical stability under stress: time steps up to and past the stability limit,
 // extreme stiffness and friction, no substrate, a grain squeezed deep into another, a bar that
 // hits the pillar fast, and the energy of a frictionless run over 1e6 steps. Each run must end
 // finite or be stopped by the watchdog with its clear message; nothing else is acceptable.

@@ -1,4 +1,4 @@
-// Analytic checks of the substrate friction and its sticking rule (model.md §3 and §6).
+// Analytic checks of the substrate friction and its sticking rule (docs/model.md §3 and §6).
 #include <QtTest>
 
 #include <cmath>

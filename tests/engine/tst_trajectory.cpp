@@ -194,6 +194,108 @@ class TstTrajectory : public QObject {
     QVERIFY(in.state(3).contacts.size() > 10);
   }
 
+  // The reader branches on /pillarlab's format_version (docs/file-formats.md). A version 2 file
+  // has three shear columns; a version 1 file made from it with two (as the oldest files have)
+  // reads with the signed length left to the restart, which derives it from u and the
+  // positions, and an append keeps it version 1. Two columns in a version 2 file, and a version
+  // newer than this build's, are refused with the reason.
+  void bothFormatVersionsRead() {
+    const pillar::Params p = scenes::fast_compression(200);
+    pillar::World w(p, scenes::pillar_packing(200, 1));
+    const std::string v2 = path("format2.h5"), v1 = path("format1.h5");
+    {
+      pillar::TrajectoryWriter out(v2, w);
+      for (int f = 0; f < 3; ++f) {
+        out.write_frame(w);
+        w.advance(3000);
+      }
+    }
+    const pillar::WorldState written = pillar::TrajectoryReader(v2).state(2);
+    QCOMPARE(pillar::TrajectoryReader(v2).format_version(), 2L);
+    QVERIFY(written.contacts.size() > 10);
+    for (const auto& c : written.contacts) QVERIFY(!std::isnan(c.ut_signed_m));
+
+    std::filesystem::copy_file(v2, v1);
+    {  // the same file in format 1: two shear columns
+      hid_t f = H5Fopen(v1.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+      const char* shear = "/pillarlab/contacts/shear_displacement";
+      hid_t d = H5Dopen2(f, shear, H5P_DEFAULT);
+      hid_t space = H5Dget_space(d);
+      hsize_t dims[2];
+      H5Sget_simple_extent_dims(space, dims, nullptr);
+      std::vector<double> rows3(dims[0] * 3);
+      H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, rows3.data());
+      H5Sclose(space);
+      H5Dclose(d);
+      H5Ldelete(f, shear, H5P_DEFAULT);
+      std::vector<double> rows2;
+      for (hsize_t k = 0; k < dims[0]; ++k) rows2.insert(rows2.end(), {rows3[3 * k], rows3[3 * k + 1]});
+      const hsize_t shape[2] = {dims[0], 2}, max[2] = {H5S_UNLIMITED, 2}, chunk[2] = {512, 2};
+      hid_t s2 = H5Screate_simple(2, shape, max);
+      hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
+      H5Pset_chunk(plist, 2, chunk);
+      hid_t d2 = H5Dcreate2(f, shear, H5T_NATIVE_DOUBLE, s2, H5P_DEFAULT, plist, H5P_DEFAULT);
+      H5Dwrite(d2, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, rows2.data());
+      H5Dclose(d2);
+      H5Pclose(plist);
+      H5Sclose(s2);
+      H5Fclose(f);
+    }
+    auto set_version = [](const std::string& file, std::int64_t version) {
+      hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+      const herr_t removed = H5Adelete_by_name(f, "/pillarlab", "format_version", H5P_DEFAULT);
+      hid_t space = H5Screate(H5S_SCALAR);
+      hid_t a = H5Acreate_by_name(f, "/pillarlab", "format_version", H5T_STD_I64LE, space, H5P_DEFAULT,
+                                  H5P_DEFAULT, H5P_DEFAULT);
+      const herr_t written = H5Awrite(a, H5T_NATIVE_INT64, &version);
+      H5Aclose(a);
+      H5Sclose(space);
+      H5Fclose(f);
+      return f >= 0 && removed >= 0 && a >= 0 && written >= 0;
+    };
+    auto state_error = [](const std::string& file) -> QString {
+      try {
+        pillar::TrajectoryReader(file).state(2);
+      } catch (const pillar::FileError& e) {
+        return QString::fromStdString(e.what());
+      }
+      return {};
+    };
+
+    // Two columns under version 2 are refused; under version 1 they are read.
+    const QString two_in_v2 = state_error(v1);
+    QVERIFY2(two_in_v2.contains("2 columns, which format version 2 does not allow"), qPrintable(two_in_v2));
+    QVERIFY(set_version(v1, 1));
+    const pillar::WorldState old = pillar::TrajectoryReader(v1).state(2);
+    QCOMPARE(pillar::TrajectoryReader(v1).format_version(), 1L);
+    QCOMPARE(old.contacts.size(), written.contacts.size());
+    for (size_t k = 0; k < old.contacts.size(); ++k) {
+      QCOMPARE(old.contacts[k].ut_x, written.contacts[k].ut_x);
+      QCOMPARE(old.contacts[k].ut_y, written.contacts[k].ut_y);
+      QVERIFY(std::isnan(old.contacts[k].ut_signed_m));
+    }
+    // The restart derives each signed length; it matches the stored one to round-off.
+    const pillar::WorldState derived = pillar::World(old).state();
+    QCOMPARE(derived.contacts.size(), written.contacts.size());
+    for (size_t k = 0; k < derived.contacts.size(); ++k) {
+      const auto& c = written.contacts[k];
+      const double scale = std::hypot(c.ut_x, c.ut_y) + 1e-300;
+      QVERIFY2(std::abs(derived.contacts[k].ut_signed_m - c.ut_signed_m) <= 1e-9 * scale,
+               qPrintable(QString("contact %1: %2 against %3").arg(k).arg(derived.contacts[k].ut_signed_m).arg(c.ut_signed_m)));
+    }
+    {  // an append keeps the file's format
+      pillar::TrajectoryWriter out = pillar::TrajectoryWriter::append(v1);
+      out.write_frame(w);
+    }
+    QCOMPARE(pillar::TrajectoryReader(v1).format_version(), 1L);
+    QCOMPARE(pillar::TrajectoryReader(v1).frame_count(), std::int64_t(4));
+    QCOMPARE(pillar::TrajectoryReader(v1).state(3).contacts.size(), w.state().contacts.size());
+
+    QVERIFY(set_version(v2, 3));
+    const QString newer = expect_file_error(v2);
+    QVERIFY2(newer.contains("format version 3; this PillarLab reads versions 1 to 2"), qPrintable(newer));
+  }
+
   // An interrupted frame (data without its completion marker) is invisible to readers and
   // dropped when a writer appends again.
   void unfinishedFrameIsDropped() {

@@ -1,4 +1,4 @@
-// The measurements of the study (model.md §4). Each takes frames (WorldState: every trajectory
+// The measurements of the study (docs/model.md §4). Each takes frames (WorldState: every trajectory
 // frame is one) and returns plain arrays; SI inside, with the unit in every name. Grains for
 // which a quantity is undefined get NaN. One implementation file per measurement.
 #pragma once
@@ -28,7 +28,7 @@ struct AffineFit {
   std::vector<double> d2min_m2;     // (N) D2min (m^2; in R^2: over R^2)
   std::vector<int> neighbours;      // (N) neighbour count N_i
 };
-// Grains with fewer than 3 neighbours or collinear ones get NaN (our choice, model.md §4).
+// Grains with fewer than 3 neighbours or collinear ones get NaN (our choice, docs/model.md §4).
 AffineFit affine_fit(const std::vector<double>& x0, const std::vector<double>& y0,
                      const std::vector<double>& x1, const std::vector<double>& y1,
                      double cutoff_m, double dt_s);

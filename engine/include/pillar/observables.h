@@ -1,4 +1,4 @@
-// Scalar observables of the pillar at one instant (model.md §4), SI.
+// Scalar observables of the pillar at one instant (docs/model.md §4), SI.
 #pragma once
 #include <cstdint>
 

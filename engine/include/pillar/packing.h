@@ -1,4 +1,4 @@
-// The jammed initial packing and the pillar cut from it (model.md §2).
+// The jammed initial packing and the pillar cut from it (docs/model.md §2).
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -40,9 +40,9 @@ struct PackingOptions {
   int n = 1000;
   std::uint64_t seed = 1;
   double small_over_large = 0.75;       // d/D
-  double initial_area_fraction = 0.90;  // model.md §2.1
-  double pressure_target = 1e-10;       // eps/D^2, model.md §2.5
-  double expansion_resolution = 1e-5;   // model.md §2.5
+  double initial_area_fraction = 0.90;  // docs/model.md §2.1
+  double pressure_target = 1e-10;       // eps/D^2, docs/model.md §2.5
+  double expansion_resolution = 1e-5;   // docs/model.md §2.5
   double energy_tolerance = 1e-12;      // relative change of energy per particle, §2.3
   int threads = 1;                      // 0: all cores; the packing does not depend on it
   // Also minimise the last jammed state to energy_tolerance and confirm that it stays jammed

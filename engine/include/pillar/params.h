@@ -1,4 +1,4 @@
-// Every model parameter, in SI, with the study's defaults (model.md §1 and §3).
+// Every model parameter, in SI, with the study's defaults (docs/model.md §1 and §3).
 // One value type for engine, CLI and GUI; validate() refuses anything out of range.
 #pragma once
 #include <cstdint>
@@ -7,14 +7,14 @@
 
 namespace pillar {
 
-// Where the tangential force acts (model.md §3).
+// Where the tangential force acts (docs/model.md §3).
 enum class LeverArm : int {
   HalfDistance = 0,  // the study's: contact point at r_ij/2 from both centres (default)
   Radius = 1,        // LAMMPS gran/hooke/history: at R_i n from i and R_j n from j
 };
 
 struct Params {
-  // Grains (model.md §1).
+  // Grains (docs/model.md §1).
   int n_grains = 1000;
   std::uint64_t seed = 1;
   double diameter_large_m = 6.35e-3;    // D = 1/4 inch
@@ -23,7 +23,7 @@ struct Params {
   double mass_large_kg = 0.80e-3;
   double mass_small_kg = 0.45e-3;
 
-  // Contacts (model.md §3).
+  // Contacts (docs/model.md §3).
   double k_n_N_per_m = 1.0e4;        // 10 N/mm
   double k_t_over_k_n = 2.0 / 7.0;   // k_t = (2/7) k_n
   double mu_grain = 0.2;             // grain-grain (and grain-bar) Coulomb coefficient mu_g

@@ -1,4 +1,4 @@
-// HDF5 trajectories in the H5MD layout (design.md "File conventions"), plus the full state of
+// HDF5 trajectories in the H5MD layout (docs/file-formats.md), plus the full state of
 // every frame under /pillarlab so that `resume` continues bit for bit.
 //
 //   /h5md                         version [1,1]; author, creator (PillarLab, version)
@@ -8,7 +8,7 @@
 //   /observables/<name>/          step [S], time [S], value [S]: strain, bar_position, bar_force,
 //                                 width, stress, bar_work (sampled more often than frames)
 //   /parameters                   one attribute per parameter (SI), seed, geometry, version
-//   /pillarlab                    format = "pillarlab-trajectory"; shear history of bar contacts,
+//   /pillarlab                    format = "pillarlab-trajectory", format_version; shear history of bar contacts,
 //                                 grain-grain contacts (pairs, shear displacement, count per frame)
 //                                 and frame_complete [T], written last in every frame
 //
@@ -83,6 +83,8 @@ class TrajectoryReader {
   std::vector<std::int64_t> frame_steps() const;
   std::vector<double> frame_times_s() const;
   std::string program_version() const;
+  // /pillarlab's format_version (docs/file-formats.md); files without one are version 1.
+  long format_version() const;
   // The full state of frame k (0-based): what World needs to continue from it.
   WorldState state(std::int64_t frame) const;
   std::vector<Observables> samples() const;

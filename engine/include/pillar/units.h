@@ -1,4 +1,4 @@
-// The study's units (model.md §1), for what users read: length D, velocity v_c, time R/v_c,
+// The study's units (docs/model.md §1), for what users read: length D, velocity v_c, time R/v_c,
 // force m g mu and stress m g mu / D, with m the large-grain mass.
 #pragma once
 #include "pillar/params.h"

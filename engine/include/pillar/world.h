@@ -1,4 +1,4 @@
-// The discrete-element pillar (model.md §3): grains, Cundall-Strack contacts, two rigid bars,
+// The discrete-element pillar (docs/model.md §3): grains, Cundall-Strack contacts, two rigid bars,
 // substrate friction, velocity Verlet. SI throughout. Deterministic: the same state and parameters give the
 // same trajectory bit for bit, for every thread count.
 #pragma once
@@ -106,8 +106,8 @@ class World {
   // tst_determinism). Same bits.
   void set_step_runs(bool on);
   std::int64_t steps_in_runs() const;  // steps of this World that ran in such runs
-  // In such a run, up to max_grains grains (1500 by default: the study's N = 1000, where it made
-  // two threads up to 1.15x faster), the threads' grains with a free block of slots between
+  // In such a run, up to max_grains grains (1500 by default: the study's N = 1000, where it makes
+  // two threads faster; `bench_threads` row two_threads_no_gaps), the threads' grains with a free block of slots between
   // them, so that the prefetchers running past one thread's streams read nothing the next
   // thread writes (on by default; off for benchmarks and tst_determinism). Same bits.
   void set_run_gaps(bool on, int max_grains = 1500);
@@ -136,7 +136,7 @@ class World {
   // for that test and for benchmarks.
   void set_touching_first_from(std::int64_t listed_pairs);
 
-  // Sleeping grains (model.md §5; on by default): a grain stuck to the substrate and touching
+  // Sleeping grains (docs/model.md §5; on by default): a grain stuck to the substrate and touching
   // only stuck grains is skipped until something it touches moves. The trajectory is the same
   // as without it, bit for bit (tst_sleeping, bench_sleep). Edits (set_velocity, external
   // forces, remove_bars, or wake_all) wake everything for one step.

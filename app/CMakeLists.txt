@@ -40,7 +40,7 @@ add_library(pillar_render STATIC
 target_include_directories(pillar_render PUBLIC render PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(pillar_render PUBLIC pillar_report PkgConfig::OSMESA PkgConfig::FFMPEG)
 
-# The command-line front end: run, resume, pack, analyze, report, render, export.
+# The command-line front end: run, resume, pack, analyze, report, render, export, campaign.
 add_executable(pillarlab-cli
   cli/main.cpp
   cli/cli_args.cpp
@@ -55,6 +55,10 @@ add_executable(pillarlab-cli
   cli/render_command.cpp
   cli/run_movie.cpp
   cli/stop_signals.cpp
+  cli/campaign_file.cpp
+  cli/campaign_cost.cpp
+  cli/campaign_folder.cpp
+  cli/campaign_command.cpp
 )
 target_include_directories(pillarlab-cli PRIVATE cli)
 target_link_libraries(pillarlab-cli PRIVATE pillar_engine pillar_report pillar_render)

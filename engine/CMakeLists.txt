@@ -32,8 +32,18 @@ add_library(pillar_engine STATIC
   src/measure_profiles.cpp
   src/measure_shear_width.cpp
   src/measure_crossover.cpp
+  src/work_precision.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/work_precision_csv.h
 )
-target_include_directories(pillar_engine PUBLIC include PRIVATE src)
+# The work-precision table (resources/work_precision.csv) is compiled in: the CLI, the app and
+# campaigns take their defaults from it wherever they run.
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/work_precision_csv.h
+  COMMAND ${CMAKE_COMMAND} -DIN=${PROJECT_SOURCE_DIR}/resources/work_precision.csv
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/work_precision_csv.h -DNAME=kWorkPrecisionCsv
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${PROJECT_SOURCE_DIR}/resources/work_precision.csv ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake)
+target_include_directories(pillar_engine PUBLIC include PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(pillar_engine PUBLIC Eigen3::Eigen PRIVATE hdf5::hdf5 Threads::Threads)
 target_compile_definitions(pillar_engine PRIVATE PILLAR_VERSION="${PROJECT_VERSION}")
 # sqrt never sees a negative argument in the engine; without errno it compiles to one

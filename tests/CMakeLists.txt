@@ -133,3 +133,8 @@ target_link_libraries(tst_tree_text PRIVATE Qt6::Core Qt6::Test)
 target_compile_definitions(tst_tree_text PRIVATE PILLAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME tst_tree_text COMMAND tst_tree_text)
 set_tests_properties(tst_tree_text PROPERTIES LABELS fast TIMEOUT 120)
+
+# Campaigns: sweeps of runs through pillarlab-cli campaign, with real processes and SIGKILL.
+pillar_add_test(tst_campaign fast)
+add_dependencies(tst_campaign pillarlab-cli)
+target_compile_definitions(tst_campaign PRIVATE PILLAR_CAMPAIGN_DIR="${PROJECT_SOURCE_DIR}/campaigns")

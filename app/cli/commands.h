@@ -12,4 +12,5 @@ int analyze_command(const std::vector<std::string>& words);
 int export_command(const std::vector<std::string>& words);
 int report_command(const std::vector<std::string>& words);
 int render_command(const std::vector<std::string>& words);
+int campaign_command(const std::vector<std::string>& words);
 }  // namespace cli

@@ -19,6 +19,7 @@ commands:
   report   write a folder of figures (PNG, PDF) from one or more trajectories
   render   frames of a trajectory to PNG and MP4 with no display (OSMesa)
   export   write a trajectory as LAMMPS dump text (OVITO) or 3D H5MD (MDAnalysis)
+  campaign plan, run and follow a sweep of runs described in one file
   version  print the program version
 )";
 }  // namespace
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
     if (command == "export") return cli::export_command(words);
     if (command == "report") return cli::report_command(words);
     if (command == "render") return cli::render_command(words);
+    if (command == "campaign") return cli::campaign_command(words);
     if (command == "version" || command == "--version") {
       std::cout << "PillarLab " << pillar::version() << "\n";
       return 0;

@@ -157,7 +157,7 @@ trajectory (H5MD layout) and a stress-strain table (CSV).
   --fps <n>               the movie's frame rate (default 25)
   --threads <t>           threads for the packing and the step (0: all cores); the results
                           are the same, bit for bit, for any count (default: one for the
-                          packing, where two are not faster yet; all cores for the step)
+                          packing, where two are not faster; all cores for the step)
   --no-sleep              compute every grain every step (sleeping grains, on by default,
                           skip stuck grains that touch only stuck ones; the results are the
                           same bit for bit)

@@ -13,7 +13,6 @@ add_executable(bench_sleep bench_sleep.cpp)
 target_link_libraries(bench_sleep PRIVATE pillar_engine)
 add_executable(bench_work_precision bench_work_precision.cpp)
 target_link_libraries(bench_work_precision PRIVATE pillar_report)
-target_include_directories(bench_work_precision PRIVATE ${PROJECT_SOURCE_DIR}/app/sim)  # work_precision_format.h
 add_executable(bench_layout bench_layout.cpp)
 target_link_libraries(bench_layout PRIVATE pillar_engine)
 add_executable(bench_threads bench_threads.cpp)

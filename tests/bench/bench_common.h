@@ -63,8 +63,8 @@ inline void check_options(int argc, char** argv, std::initializer_list<std::stri
 
 // Generates the pillar of (n, seed) once and keeps it in `dir` for later runs. quick: stop the
 // search at p = 1e-4 eps/D^2 with looser minimisations (resolution 1e-3, tolerance 1e-7): a
-// pillar barely above jamming instead of at it, for timing sizes the full protocol cannot yet
-// make in reasonable time (N = 64000); files are named packing_quick_*.
+// pillar barely above jamming instead of at it, a faster stand-in for timing the largest sizes
+// (the full protocol takes minutes at N = 64000); files are named packing_quick_*.
 inline pillar::Packing cached_packing(int n, std::uint64_t seed, const std::string& dir, bool quick = false) {
   std::filesystem::create_directories(dir);
   const std::string file = dir + (quick ? "/packing_quick_" : "/packing_") + std::to_string(n) + "_" +

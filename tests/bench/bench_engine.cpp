@@ -12,7 +12,7 @@
 // and at N = 1000 every contact is at rest in the timed window, which is cheap, while the tall
 // ones still flow. stderr reports the fraction of touching pairs at rest after the window.
 // --quick-packing-from N: from N grains on, time a pillar stopped just above jamming (see
-// bench::cached_packing), for N = 64000 until the full packing protocol is fast enough.
+// bench::cached_packing), a faster stand-in for the full packing at the largest sizes.
 // --lever radius uses LAMMPS's lever arm (gran/hooke/history); --lammps-data writes the state the
 // timing starts from as DIR/pillar_<n>.data for LAMMPS (tests/bench/lammps/in.pillar), so that
 // tests/bench/lammps/compare.sh times both codes on the same pillar in one run.

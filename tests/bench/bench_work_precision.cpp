@@ -50,7 +50,7 @@
 #include "plot_figure.h"
 #include "protocol_result_file.h"
 #include "protocol_run.h"
-#include "work_precision_format.h"
+#include "pillar/work_precision.h"
 
 namespace {
 
@@ -233,7 +233,7 @@ int write_outputs(const std::vector<Row>& rows, int n, double strain, const std:
                      x_noise(e.d2min, floor.d2min)});
   };
   std::ofstream csv(out + ".csv");
-  const std::string header = work_precision_format::version_line() + "\n" + work_precision_format::kHeader + "\n";
+  const std::string header = std::string(pillar::kWorkPrecisionVersionLine) + "\n" + pillar::kWorkPrecisionHeader + "\n";
   csv << header;
   std::cout << header;
   const Row* fastest_floor = nullptr;
@@ -332,32 +332,13 @@ int write_outputs(const std::vector<Row>& rows, int n, double strain, const std:
 // --replot FILE.csv: the rows of an earlier run's table, to redraw its plot without the runs.
 std::vector<Row> read_rows(const std::string& file) {
   std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
   std::vector<Row> rows;
-  std::string line;
-  if (!std::getline(in, line)) return rows;
-  // The version line (format 3 on), else the version the header's columns imply.
-  int version = work_precision_format::version_in(line);
-  if (version < 0 || version > work_precision_format::kVersion) return rows;
-  if (version > 0 && !std::getline(in, line)) return rows;
-  if (line.rfind("dt_s,speedup,wall_s,", 0) != 0) return rows;
-  if (version == 0) {
-    std::vector<std::string> columns;
-    std::stringstream cells(line);
-    for (std::string cell; std::getline(cells, cell, ',');) columns.push_back(cell);
-    version = work_precision_format::version_from_header(columns);
-  }
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream cells(line);
-    for (std::string cell; std::getline(cells, cell, ',');) f.push_back(cell);
-    if (f.size() < 16) continue;
-    auto num = [&](int k) { return std::strtod(f[k].c_str(), nullptr); };
-    const int draws = version >= 2 && f.size() > 16 ? std::max(1, std::atoi(f[16].c_str())) : 1;
-    // Versions 1 and 2 have no draw_rule: their rows were the worst draw.
-    const DrawRule rule = version >= 3 && f.size() > 17 && f[17] == "mean" ? DrawRule::Mean : DrawRule::Worst;
-    rows.push_back({num(0), num(1), num(2), num(4) != 0, Errors{num(5), num(7), num(9), num(11)}, f[15] == "replica",
-                    draws, rule});
-  }
+  const pillar::WorkPrecisionTable table = pillar::WorkPrecisionTable::parse(text.str());
+  for (const pillar::WorkPrecisionRow& r : table.rows())
+    rows.push_back({r.dt_s, r.speedup, r.wall_s, r.stable, Errors{r.curve_err, r.flow_err, r.shape_err, r.d2min_err},
+                    r.replica, r.draws, r.errors_of_mean ? DrawRule::Mean : DrawRule::Worst});
   return rows;
 }
 

@@ -56,9 +56,9 @@ QStringList text_lines(const QString& path) {
   return QString::fromUtf8(bytes).split('\n');
 }
 
-// The phrases with which the tree once told its own history: numbered rounds of work
-// ("session 9", "sessions 16 and 17"), the round of work as such ("this session", "the last
-// session"), and work items by number ("issue 5", "issue #5", "work item 3").
+// The phrases with which a tree tells its own history: a round of work named by its number
+// (the word "session" and a number), the round of work as such (that word after "this", "the
+// last", "an earlier" and the like), and work items by number (the word "issue", "work item" or "ticket" and a number).
 const QList<QRegularExpression>& history_patterns() {
   static const QList<QRegularExpression> patterns = [] {
     const auto ci = QRegularExpression::CaseInsensitiveOption;
@@ -152,7 +152,7 @@ class TstTreeText : public QObject {
         "// " + i + "ue 5's target for the engine: under 1 KB per grain",
         "# to measure the speed ratio of " + i + "ue #5 on the same states",
         "What the last " + s + "ion measured stays in the table.",
-        "It closes work item 12.",
+        "It closes work it" + QString("em 12."),
         "// as the runs of " + s + "ion\n// 15 showed",
     };
     for (int k = 0; k < planted.size(); ++k) {

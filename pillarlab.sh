@@ -11,11 +11,14 @@ PACKAGES=(build-essential cmake ninja-build pkg-config libeigen3-dev libhdf5-dev
   libqcustomplot-dev qt6-svg-dev fontconfig fonts-dejavu-core libgl-dev libosmesa6-dev
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libqt6opengl6-dev
   xvfb xauth libgl1-mesa-dri)
+# The tests also start a one-node Slurm cluster (tests/slurm/cluster.sh).
+TEST_PACKAGES=(slurmctld slurmd slurm-client munge)
 JOBS=$(nproc 2>/dev/null || echo 2)
 
+# install_packages NAME...: those of them that are missing.
 install_packages() {
   local missing=()
-  for p in "${PACKAGES[@]}"; do
+  for p in "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   [ ${#missing[@]} -eq 0 ] && return 0
@@ -39,7 +42,7 @@ build() {
 
 case "${1:-}" in
   run)
-    install_packages
+    install_packages "${PACKAGES[@]}"
     build build
     if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then
       # The desktop app on the study's N = 1000 pillar, if a window can open (a stale $DISPLAY,
@@ -58,7 +61,7 @@ case "${1:-}" in
       --movie runs/pillar_n1000.mp4
     ;;
   test)
-    install_packages
+    install_packages "${PACKAGES[@]}" "${TEST_PACKAGES[@]}"
     build build
     ctest --test-dir build --output-on-failure -j "$JOBS"
     build build-sanitize -DPILLAR_SANITIZE=ON

@@ -58,6 +58,8 @@ add_executable(pillarlab-cli
   cli/campaign_file.cpp
   cli/campaign_cost.cpp
   cli/campaign_folder.cpp
+  cli/campaign_process.cpp
+  cli/campaign_slurm.cpp
   cli/campaign_command.cpp
 )
 target_include_directories(pillarlab-cli PRIVATE cli)

@@ -138,3 +138,9 @@ set_tests_properties(tst_tree_text PROPERTIES LABELS fast TIMEOUT 120)
 pillar_add_test(tst_campaign fast)
 add_dependencies(tst_campaign pillarlab-cli)
 target_compile_definitions(tst_campaign PRIVATE PILLAR_CAMPAIGN_DIR="${PROJECT_SOURCE_DIR}/campaigns")
+# The same on a real one-node Slurm cluster, which the test starts and stops (needs root and
+# Debian's slurmctld, slurmd, slurm-client and munge; without them it says why and is skipped).
+pillar_add_test(tst_campaign_slurm slow)
+add_dependencies(tst_campaign_slurm pillarlab-cli)
+target_compile_definitions(tst_campaign_slurm PRIVATE PILLAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_tests_properties(tst_campaign_slurm PROPERTIES LABELS "slow;slurm" TIMEOUT 900)

@@ -3,8 +3,6 @@
 // of its own writing a normal trajectory and table into the campaign's folder. Started again it
 // skips the finished runs and resumes the others from their last frame, bit for bit as if they
 // had never stopped.
-#include <fcntl.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -21,16 +19,20 @@
 #include "campaign_cost.h"
 #include "campaign_file.h"
 #include "campaign_folder.h"
+#include "campaign_process.h"
+#include "campaign_slurm.h"
 #include "cli_args.h"
 #include "commands.h"
 #include "progress_bar.h"
 #include "stop_signals.h"
+#include "pillar/errors.h"
+#include "pillar/trajectory.h"
 
 namespace cli {
 
 namespace {
 
-const char* kCampaignHelp = R"(usage: pillarlab-cli campaign <plan|run|status> <file.campaign> [options]
+const char* kCampaignHelp = R"(usage: pillarlab-cli campaign <plan|run|submit|status|collect> <file.campaign> [options]
 
 A campaign is a sweep of runs in one file (docs/file-formats.md, "Campaigns"; examples in
 campaigns/): base parameters, axes (vary n = 1000, 4000), the target strain, the frame interval,
@@ -40,12 +42,25 @@ the accuracy (exact, or the fastest setting within the noise floor) and per-run 
   run      runs them on this machine, --jobs at a time; started again, it skips finished runs
            and resumes interrupted ones from their last frame (the same bits as uninterrupted).
            Ctrl-C stops every run at once; each resumes from its last frame next time.
-  status   each run's state in the campaign's folder
+  submit   sends the runs not yet done to a Slurm cluster as one job array (a task per run,
+           each `campaign task FILE INDEX`, which resumes from the run's last frame), and
+           records the job id in the folder; needs --slurm
+  status   each run's state in the campaign's folder, with its Slurm task's state if submitted
+  collect  checks that every run is complete and every frame reads back (exit 0 if so)
+  task     (run by the Slurm job) one run, by its index, to its end
 
 options:
-  --dir <folder>   the campaign's folder (default: the campaign's name, in this directory)
-  --jobs <j>       runs at a time (default: the cores, at most the runs); each run gets
-                   cores / j threads (at least one)
+  --dir <folder>        the campaign's folder (default: the campaign's name, in this directory)
+  --jobs <j>            run: runs at a time (default: the cores, at most the runs); each run
+                        gets cores / j threads (at least one)
+  --slurm               submit: to Slurm, with sbatch
+  --partition <p>       submit: the Slurm partition (default: the cluster's)
+  --time <limit>        submit: each task's time limit (Slurm's forms: M, H:M:S, D-H, ...); the
+                        task writes a last frame shortly before it and requeues itself
+  --account <a>         submit: the Slurm account
+  --max-running <m>     submit: at most m tasks at once (the array's %m)
+  --cpus-per-task <c>   submit: threads per run (default 2 when a run has 16000 grains or more,
+                        else 1)
 )";
 
 int cores() { return std::max(1, int(std::thread::hardware_concurrency())); }
@@ -66,9 +81,13 @@ struct Options {
 };
 
 Options read_options(const Args& args, const std::string& verb) {
-  args.check_known({"dir", "jobs"}, false);
-  if (args.positional().size() != 2)
-    throw UsageError("campaign " + verb + " takes one campaign file (see pillarlab-cli campaign --help)");
+  if (verb == "submit") args.check_known({"dir", "partition", "time", "account", "max-running", "cpus-per-task"}, false);
+  else if (verb == "run") args.check_known({"dir", "jobs"}, false);
+  else if (verb == "task") args.check_known({"dir", "threads"}, false);
+  else args.check_known({"dir"}, false);
+  if (args.positional().size() != (verb == "task" ? 3u : 2u))
+    throw UsageError(verb == "task" ? "campaign task takes the campaign file and a run's index"
+                                    : "campaign " + verb + " takes one campaign file (see pillarlab-cli campaign --help)");
   Options o;
   o.campaign = read_campaign(args.positional()[1]);
   o.dir = args.get("dir").value_or(default_campaign_dir(o.campaign));
@@ -109,56 +128,20 @@ int plan(const Options& o) {
 int status(const Options& o) {
   CampaignFolder folder(o.dir, o.campaign);
   const std::vector<double> wall = folder.manifest_wall_s();
+  const std::vector<std::string> slurm = slurm_states(o.campaign, folder);
   std::map<RunStatus, int> count;
-  std::printf("%-28s %-12s %8s %10s\n", "run", "status", "strain", "wall");
+  std::printf("%-28s %-12s %8s %10s %-10s\n", "run", "status", "strain", "wall", "slurm");
   for (size_t k = 0; k < o.campaign.runs.size(); ++k) {
     const CampaignRun& r = o.campaign.runs[k];
     const RunState s = folder.inspect(r);
     ++count[s.status];
-    std::printf("%-28s %-12s %8.4f %10s%s%s\n", r.name.c_str(), status_name(s.status), s.strain,
-                wall[k] > 0 ? seconds_text(wall[k]).c_str() : "", s.problem.empty() ? "" : "  ", s.problem.c_str());
+    std::printf("%-28s %-12s %8.4f %10s %-10s%s%s\n", r.name.c_str(), status_name(s.status), s.strain,
+                wall[k] > 0 ? seconds_text(wall[k]).c_str() : "", slurm[k].c_str(), s.problem.empty() ? "" : "  ",
+                s.problem.c_str());
   }
   std::printf("%d done, %d partial, %d not started, %d failed\n", count[RunStatus::Done], count[RunStatus::Partial],
               count[RunStatus::NotStarted], count[RunStatus::Failed]);
   return count[RunStatus::Done] == int(o.campaign.runs.size()) ? 0 : 1;
-}
-
-// The pillarlab-cli arguments that make or continue the run.
-std::vector<std::string> run_arguments(const CampaignFolder& folder, const CampaignRun& r, RunStatus s, int threads) {
-  char strain[32];
-  std::snprintf(strain, sizeof strain, "%.17g", r.strain);
-  if (s == RunStatus::Partial)
-    return {"resume", folder.trajectory(r), "--strain", strain, "--threads", std::to_string(threads), "--quiet"};
-  std::vector<std::string> a{"run", "--out", folder.trajectory(r), "--csv", folder.table(r), "--threads",
-                             std::to_string(threads), "--quiet"};
-  for (const auto& [key, value] : r.settings) {
-    a.push_back("--" + key);
-    a.push_back(value);
-  }
-  return a;
-}
-
-// Starts pillarlab-cli (this program) with `args`, its output appended to `log`. The child dies
-// with the campaign (PR_SET_PDEATHSIG), also when the campaign is killed, and is in its own
-// process group, so that the campaign alone decides when it stops.
-pid_t start(const std::vector<std::string>& args, const std::string& log) {
-  const pid_t pid = fork();
-  if (pid != 0) return pid;
-  prctl(PR_SET_PDEATHSIG, SIGKILL);
-  if (getppid() == 1) _exit(137);  // the campaign died before the line above
-  setpgid(0, 0);
-  const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  if (fd >= 0) {
-    dup2(fd, STDOUT_FILENO);
-    dup2(fd, STDERR_FILENO);
-    close(fd);
-  }
-  std::vector<char*> argv{const_cast<char*>("pillarlab-cli")};
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  execv("/proc/self/exe", argv.data());
-  std::perror("pillarlab-cli campaign: cannot start a run");
-  _exit(127);
 }
 
 int run(const Options& o) {
@@ -196,7 +179,7 @@ int run(const Options& o) {
     while (next < queue.size() && int(running.size()) < o.jobs) {
       const size_t k = queue[next++];
       const RunState now = folder.inspect(c.runs[k]);  // a run killed earlier may have left a shell
-      const pid_t pid = start(run_arguments(folder, c.runs[k], now.status, o.threads), folder.log(c.runs[k]));
+      const pid_t pid = start_run_process(run_arguments(folder, c.runs[k], now.status, o.threads), folder.log(c.runs[k]));
       if (pid < 0) throw CampaignError("cannot start a process for run '" + c.runs[k].name + "'");
       running[pid] = k;
       started[k] = std::chrono::steady_clock::now();
@@ -260,21 +243,102 @@ int run(const Options& o) {
   return failed ? 1 : 0;
 }
 
+int submit(const Options& o, const Args& args) {
+  if (!args.flag("slurm")) throw UsageError("campaign submit needs --slurm (the cluster it submits to)");
+  const Campaign& c = o.campaign;
+  CampaignFolder folder(o.dir, c);
+  folder.open_or_check();
+  SlurmOptions s;
+  s.partition = args.get("partition").value_or("");
+  s.account = args.get("account").value_or("");
+  s.time = args.get("time").value_or("");
+  if (!s.time.empty() && slurm_time_seconds(s.time) <= 0)
+    throw UsageError("--time '" + s.time + "' is not a Slurm time limit (M, M:S, H:M:S, D-H, D-H:M or D-H:M:S)");
+  s.max_running = args.whole_number("max-running", 0, 0, 100000);
+  const bool large = std::any_of(c.runs.begin(), c.runs.end(), [](const CampaignRun& r) { return r.params.n_grains >= 16000; });
+  s.cpus_per_task = args.whole_number("cpus-per-task", large ? 2 : 1, 1, 256);
+  // The runs not done, but not those whose task is still queued or running (a requeued task,
+  // say): two tasks would be two writers of one trajectory.
+  const std::vector<std::string> queued = slurm_states(c, folder);
+  std::vector<size_t> todo;
+  std::vector<RunState> state(c.runs.size());
+  size_t in_queue = 0;
+  for (size_t k = 0; k < c.runs.size(); ++k) {
+    state[k] = folder.inspect(c.runs[k]);
+    if (state[k].status != RunStatus::NotStarted && state[k].status != RunStatus::Partial) continue;
+    if (queued[k].empty()) todo.push_back(k);
+    else ++in_queue;
+  }
+  folder.write_manifest(state, folder.manifest_wall_s());
+  if (todo.empty()) {
+    std::fprintf(stderr, "campaign '%s': nothing to submit: %zu runs done in '%s', %zu with a task in the queue\n",
+                 c.name.c_str(), c.runs.size() - in_queue, o.dir.c_str(), in_queue);
+    return 0;
+  }
+  char self[4096];
+  const ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (len <= 0) throw CampaignError("cannot find this program's path for the job script");
+  self[len] = 0;
+  const std::string id = submit_to_slurm(c, folder, todo, s, self);
+  std::fprintf(stderr, "campaign '%s': submitted %zu of %zu runs as Slurm job %s (%s/campaign.sbatch); follow it with "
+                       "pillarlab-cli campaign status %s\n",
+               c.name.c_str(), todo.size(), c.runs.size(), id.c_str(), o.dir.c_str(), c.path.c_str());
+  std::printf("%s\n", id.c_str());
+  return 0;
+}
+
+int collect(const Options& o) {
+  CampaignFolder folder(o.dir, o.campaign);
+  int complete = 0;
+  for (const CampaignRun& r : o.campaign.runs) {
+    RunState s = folder.inspect(r);
+    if (s.status == RunStatus::Done) {
+      try {  // every frame reads back
+        pillar::TrajectoryReader in(folder.trajectory(r));
+        for (std::int64_t f = 0; f < in.frame_count(); ++f) in.state(f);
+        ++complete;
+        continue;
+      } catch (const pillar::FileError& e) {
+        s.problem = e.what();
+      }
+    }
+    std::fprintf(stderr, "run '%s': %s%s%s\n", r.name.c_str(), status_name(s.status), s.problem.empty() ? "" : ": ",
+                 s.problem.c_str());
+  }
+  std::fprintf(stderr, "campaign '%s': %d of %zu runs complete in '%s'\n", o.campaign.name.c_str(), complete,
+               o.campaign.runs.size(), o.dir.c_str());
+  return complete == int(o.campaign.runs.size()) ? 0 : 1;
+}
+
 }  // namespace
 
 int campaign_command(const std::vector<std::string>& words) {
-  Args args(words, {"help"});
+  Args args(words, {"help", "slurm"});
   if (args.flag("help") || args.positional().empty()) {
     std::cout << kCampaignHelp;
     return args.flag("help") ? 0 : 2;
   }
   const std::string verb = args.positional()[0];
-  if (verb != "plan" && verb != "run" && verb != "status")
-    throw UsageError("unknown campaign command '" + verb + "'; the commands are plan, run and status");
+  if (verb != "plan" && verb != "run" && verb != "submit" && verb != "status" && verb != "collect" && verb != "task")
+    throw UsageError("unknown campaign command '" + verb + "'; the commands are plan, run, submit, status, collect and task");
   try {
     const Options o = read_options(args, verb);
     if (verb == "plan") return plan(o);
     if (verb == "status") return status(o);
+    if (verb == "submit") return submit(o, args);
+    if (verb == "collect") return collect(o);
+    if (verb == "task") {
+      const std::string word = args.positional()[2];
+      const size_t index = size_t(std::strtoul(word.c_str(), nullptr, 10));
+      if (word.empty() || word.find_first_not_of("0123456789") != std::string::npos || index >= o.campaign.runs.size())
+        throw UsageError("campaign task: '" + word + "' is not a run's index (0 to " +
+                         std::to_string(o.campaign.runs.size() - 1) + ")");
+      const char* cpus = std::getenv("SLURM_CPUS_PER_TASK");
+      const int threads = args.whole_number("threads", cpus ? std::max(1, std::atoi(cpus)) : 1, 1, 256);
+      const CampaignFolder folder(o.dir, o.campaign);
+      folder.open_or_check();  // never a run of a campaign file changed since it was submitted
+      return run_slurm_task(o.campaign, folder, index, threads);
+    }
     return run(o);
   } catch (const CampaignError& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -111,9 +111,15 @@ class TstMainWindow : public QObject {
     w.toggle_play();
     QVERIFY(QTest::qWaitFor([&] { return w.plots().sample_count() > 5; }, 90000));
     w.toggle_play();
-    QTest::qWait(500);  // the last batch of samples arrives
-    const int before = w.plots().sample_count();
-    const std::int64_t step = w.viewport().current()->step;
+    // The paused run's last snapshot and samples arrive: wait until neither changes for 0.5 s
+    // (on a loaded machine the hand-over lags the pause).
+    std::int64_t step = -1;
+    int before = -1;
+    for (int k = 0; k < 60 && (step != w.viewport().current()->step || before != w.plots().sample_count()); ++k) {
+      step = w.viewport().current()->step;
+      before = w.plots().sample_count();
+      QTest::qWait(500);
+    }
     w.reset_run();
     QVERIFY(QTest::qWaitFor([&] { return w.undo_action().isEnabled() && w.viewport().current()->step == 0; }, 30000));
     QCOMPARE(w.plots().sample_count(), 0);

@@ -60,6 +60,7 @@ add_executable(pillarlab-cli
   cli/campaign_folder.cpp
   cli/campaign_process.cpp
   cli/campaign_slurm.cpp
+  cli/campaign_report.cpp
   cli/campaign_command.cpp
 )
 target_include_directories(pillarlab-cli PRIVATE cli)

@@ -20,6 +20,7 @@
 #include "campaign_file.h"
 #include "campaign_folder.h"
 #include "campaign_process.h"
+#include "campaign_report.h"
 #include "campaign_slurm.h"
 #include "cli_args.h"
 #include "commands.h"
@@ -32,7 +33,7 @@ namespace cli {
 
 namespace {
 
-const char* kCampaignHelp = R"(usage: pillarlab-cli campaign <plan|run|submit|status|collect> <file.campaign> [options]
+const char* kCampaignHelp = R"(usage: pillarlab-cli campaign <plan|run|submit|status|collect|report> <file.campaign> [options]
 
 A campaign is a sweep of runs in one file (docs/file-formats.md, "Campaigns"; examples in
 campaigns/): base parameters, axes (vary n = 1000, 4000), the target strain, the frame interval,
@@ -46,6 +47,10 @@ the accuracy (exact, or the fastest setting within the noise floor) and per-run 
            each `campaign task FILE INDEX`, which resumes from the run's last frame), and
            records the job id in the folder; needs --slurm
   status   each run's state in the campaign's folder, with its Slurm task's state if submitted
+  report   the study's comparison figures across the runs done, with their CSVs, in
+           <folder>/report (--out): flow stress against W0 with its linear fit, W/W0 against
+           strain, stress-strain over seeds, kappa, the crossover fit and the shear-line width
+           against N and mu_g, the yield point against k_n and mu_g
   collect  checks that every run is complete and every frame reads back (exit 0 if so)
   task     (run by the Slurm job) one run, by its index, to its end
 
@@ -82,8 +87,9 @@ struct Options {
 
 Options read_options(const Args& args, const std::string& verb) {
   if (verb == "submit") args.check_known({"dir", "partition", "time", "account", "max-running", "cpus-per-task"}, false);
-  else if (verb == "run") args.check_known({"dir", "jobs"}, false);
+  else if (verb == "run" || verb == "plan") args.check_known({"dir", "jobs"}, false);
   else if (verb == "task") args.check_known({"dir", "threads"}, false);
+  else if (verb == "report") args.check_known({"dir", "out"}, false);
   else args.check_known({"dir"}, false);
   if (args.positional().size() != (verb == "task" ? 3u : 2u))
     throw UsageError(verb == "task" ? "campaign task takes the campaign file and a run's index"
@@ -313,20 +319,26 @@ int collect(const Options& o) {
 }  // namespace
 
 int campaign_command(const std::vector<std::string>& words) {
-  Args args(words, {"help", "slurm"});
+  Args args(words, {"help", "slurm", "quiet"});
   if (args.flag("help") || args.positional().empty()) {
     std::cout << kCampaignHelp;
     return args.flag("help") ? 0 : 2;
   }
   const std::string verb = args.positional()[0];
-  if (verb != "plan" && verb != "run" && verb != "submit" && verb != "status" && verb != "collect" && verb != "task")
-    throw UsageError("unknown campaign command '" + verb + "'; the commands are plan, run, submit, status, collect and task");
+  if (verb != "plan" && verb != "run" && verb != "submit" && verb != "status" && verb != "collect" && verb != "task" &&
+      verb != "report")
+    throw UsageError("unknown campaign command '" + verb + "'; the commands are plan, run, submit, status, collect, report and task");
   try {
     const Options o = read_options(args, verb);
     if (verb == "plan") return plan(o);
     if (verb == "status") return status(o);
     if (verb == "submit") return submit(o, args);
     if (verb == "collect") return collect(o);
+    if (verb == "report") {
+      const CampaignFolder folder(o.dir, o.campaign);
+      folder.open_or_check();  // the runs on disk are this campaign's
+      return campaign_report(o.campaign, folder, args.get("out").value_or(o.dir + "/report"), args.flag("quiet"));
+    }
     if (verb == "task") {
       const std::string word = args.positional()[2];
       const size_t index = size_t(std::strtoul(word.c_str(), nullptr, 10));

@@ -129,6 +129,34 @@ class TstCampaign : public QObject {
     QVERIFY2(st.exit_code == 0 && st.out.contains("4 done, 0 partial"), qPrintable(st.out));
   }
 
+  // The report across the runs: its CSVs and figures; a second report measures nothing again
+  // until a run's trajectory changes.
+  void reportComparesTheRunsAndCachesTheirMeasurements() {
+    const CliResult r = run_cli({"campaign", "report", path("small.campaign"), "--dir", path("whole")});
+    QVERIFY2(r.exit_code == 0, qPrintable(r.err));
+    QCOMPARE(r.err.count("measuring "), 4);
+    for (const char* file : {"runs.csv", "flow_stress_fit.csv", "stress_strain_over_seeds.csv", "width_vs_strain.png",
+                             "flow_stress_vs_W0.png", "stress_strain_over_seeds.png", "theta_vs_mu_g.png"})
+      QVERIFY2(QFileInfo::exists(path("whole/report/") + file), file);
+    QFile runs(path("whole/report/runs.csv"));
+    QVERIFY(runs.open(QIODevice::ReadOnly));
+    const QStringList rows = QString(runs.readAll()).trimmed().split('\n');
+    QCOMPARE(rows.size(), 5);
+    QVERIFY(rows[0].startsWith("run,n,seed,mu_g,"));
+    QVERIFY2(rows[1].startsWith("seed1_mu-g0.1,200,1,0.1,"), qPrintable(rows[1]));
+    // Two seeds per friction: two groups in the mean and spread over seeds.
+    QFile groups(path("whole/report/stress_strain_over_seeds.csv"));
+    QVERIFY(groups.open(QIODevice::ReadOnly));
+    const QString g = groups.readAll();
+    QCOMPARE(g.count("seed1_mu-g0.1,2,"), 201);
+    QCOMPARE(g.count("seed1_mu-g0.3,2,"), 201);
+    const CliResult cached = run_cli({"campaign", "report", path("small.campaign"), "--dir", path("whole")});
+    QVERIFY2(cached.exit_code == 0 && !cached.err.contains("measuring "), qPrintable(cached.err));
+    QFile::remove(path("whole/report/cache/seed2_mu-g0.3.txt"));
+    const CliResult one = run_cli({"campaign", "report", path("small.campaign"), "--dir", path("whole")});
+    QVERIFY2(one.err.count("measuring ") == 1 && one.err.contains("measuring seed2_mu-g0.3"), qPrintable(one.err));
+  }
+
   // SIGKILL to the campaign mid-run (its runs die with it), then run again: the same bits.
   void aKilledCampaignFinishesWithTheSameBits() {
     QProcess p;

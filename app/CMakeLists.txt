@@ -40,6 +40,15 @@ add_library(pillar_render STATIC
 target_include_directories(pillar_render PUBLIC render PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(pillar_render PUBLIC pillar_report PkgConfig::OSMESA PkgConfig::FFMPEG)
 
+# Campaigns (sweeps of runs): the file, the cost model and the folder, for the CLI and the app.
+add_library(pillar_campaign STATIC
+  campaign/campaign_file.cpp
+  campaign/campaign_cost.cpp
+  campaign/campaign_folder.cpp
+)
+target_include_directories(pillar_campaign PUBLIC campaign)
+target_link_libraries(pillar_campaign PUBLIC pillar_engine)
+
 # The command-line front end: run, resume, pack, analyze, report, render, export, campaign.
 add_executable(pillarlab-cli
   cli/main.cpp
@@ -55,16 +64,13 @@ add_executable(pillarlab-cli
   cli/render_command.cpp
   cli/run_movie.cpp
   cli/stop_signals.cpp
-  cli/campaign_file.cpp
-  cli/campaign_cost.cpp
-  cli/campaign_folder.cpp
   cli/campaign_process.cpp
   cli/campaign_slurm.cpp
   cli/campaign_report.cpp
   cli/campaign_command.cpp
 )
 target_include_directories(pillarlab-cli PRIVATE cli)
-target_link_libraries(pillarlab-cli PRIVATE pillar_engine pillar_report pillar_render)
+target_link_libraries(pillarlab-cli PRIVATE pillar_engine pillar_campaign pillar_report pillar_render)
 
 # The desktop app: the engine on a worker thread, the GL view, plots, panels.
 set(CMAKE_AUTOMOC ON)
@@ -78,11 +84,12 @@ add_library(pillar_gui STATIC
   ui/plot_panel.cpp
   ui/parameter_panel.cpp
   ui/inspector_panel.cpp
+  ui/campaign_dialog.cpp
   ui/main_window.cpp
   ${PROJECT_SOURCE_DIR}/resources/resources.qrc
 )
 set_target_properties(pillar_gui PROPERTIES AUTORCC ON)
 target_include_directories(pillar_gui PUBLIC sim ui)
-target_link_libraries(pillar_gui PUBLIC pillar_render Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets)
+target_link_libraries(pillar_gui PUBLIC pillar_render pillar_campaign Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets)
 add_executable(pillarlab main.cpp)
 target_link_libraries(pillarlab PRIVATE pillar_gui)

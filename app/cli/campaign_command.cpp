@@ -11,6 +11,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <numeric>
@@ -268,17 +269,18 @@ int submit(const Options& o, const Args& args) {
   const std::vector<std::string> queued = slurm_states(c, folder);
   std::vector<size_t> todo;
   std::vector<RunState> state(c.runs.size());
-  size_t in_queue = 0;
+  size_t in_queue = 0, done = 0;
   for (size_t k = 0; k < c.runs.size(); ++k) {
     state[k] = folder.inspect(c.runs[k]);
+    if (state[k].status == RunStatus::Done) ++done;
     if (state[k].status != RunStatus::NotStarted && state[k].status != RunStatus::Partial) continue;
     if (queued[k].empty()) todo.push_back(k);
     else ++in_queue;
   }
   folder.write_manifest(state, folder.manifest_wall_s());
   if (todo.empty()) {
-    std::fprintf(stderr, "campaign '%s': nothing to submit: %zu runs done in '%s', %zu with a task in the queue\n",
-                 c.name.c_str(), c.runs.size() - in_queue, o.dir.c_str(), in_queue);
+    std::fprintf(stderr, "campaign '%s': nothing to submit: %zu runs done in '%s', %zu with a task in the queue, %zu failed\n",
+                 c.name.c_str(), done, o.dir.c_str(), in_queue, c.runs.size() - done - in_queue);
     return 0;
   }
   char self[4096];
@@ -336,6 +338,9 @@ int campaign_command(const std::vector<std::string>& words) {
     if (verb == "collect") return collect(o);
     if (verb == "report") {
       const CampaignFolder folder(o.dir, o.campaign);
+      if (!std::filesystem::exists(o.dir + "/campaign.txt"))
+        throw CampaignError("'" + o.dir + "' holds no runs of campaign '" + o.campaign.name +
+                            "'; run it first (pillarlab-cli campaign run " + o.campaign.path + ")");
       folder.open_or_check();  // the runs on disk are this campaign's
       return campaign_report(o.campaign, folder, args.get("out").value_or(o.dir + "/report"), args.flag("quiet"));
     }

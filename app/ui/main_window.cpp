@@ -1,5 +1,7 @@
 #include "main_window.h"
 
+#include "campaign_dialog.h"
+
 #include <functional>
 
 #include <QAction>
@@ -349,11 +351,43 @@ void MainWindow::build_toolbar() {
   connect(range_hi_, &QLineEdit::editingFinished, this, changed);
 }
 
+CampaignDialog* MainWindow::show_campaign(const QString& file, const QString& folder, QString* error) {
+  try {
+    const cli::Campaign campaign = cli::read_campaign(file.toStdString());
+    const QString dir = folder.isEmpty() ? CampaignDialog::find_folder(campaign) : folder;
+    if (dir.isEmpty() || !QFileInfo::exists(dir + "/campaign.txt")) {
+      if (error)
+        *error = QString("no folder of runs of campaign '%1' was found%2 (pillarlab-cli campaign run %3 makes one)")
+                     .arg(QString::fromStdString(campaign.name), dir.isEmpty() ? QString() : " in " + dir, file);
+      return nullptr;
+    }
+    auto* dialog = new CampaignDialog(campaign, dir, this);
+    dialog->setAttribute(Qt::WA_DeleteOnClose);
+    connect(dialog, &CampaignDialog::open_run, this, [this](const QString& path) { open_trajectory(path); });
+    dialog->show();
+    return dialog;
+  } catch (const cli::CampaignError& e) {
+    if (error) *error = QString::fromStdString(e.what());
+    return nullptr;
+  }
+}
+
 void MainWindow::build_menus() {
   QMenu* file = menuBar()->addMenu("&File");
   file->addAction("Open trajectory...", QKeySequence::Open, this, [this] {
     const QString path = QFileDialog::getOpenFileName(this, "Open trajectory", QString(), "PillarLab trajectory (*.h5)");
     if (!path.isEmpty()) open_trajectory(path);
+  });
+  file->addAction("Open campaign...", this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, "Open campaign", QString(), "PillarLab campaign (*.campaign)");
+    if (path.isEmpty()) return;
+    QString error;
+    if (show_campaign(path, {}, &error)) return;
+    if (error.contains("folder")) {  // its runs are elsewhere: ask where
+      const QString dir = QFileDialog::getExistingDirectory(this, "The campaign's folder of runs");
+      if (!dir.isEmpty() && show_campaign(path, dir, &error)) return;
+    }
+    QMessageBox::warning(this, "Open campaign", error);
   });
   file->addAction("Save run as trajectory...", QKeySequence::Save, this, [this] {
     const QString path = QFileDialog::getSaveFileName(this, "Save run", "run.h5", "PillarLab trajectory (*.h5)");

@@ -50,6 +50,10 @@ class MainWindow : public QMainWindow {
   // Opens a trajectory for playback (File > Open, or a .h5 file dropped on the window), paused
   // on its first frame unless `play`.
   void open_trajectory(const QString& path, bool play = false);
+  // File > Open campaign: the campaign's runs in a dialog, whose "Open run" opens one for
+  // playback. `folder` empty: the folder `campaign run` made for it. nullptr, with `error`,
+  // if the file is no valid campaign or its runs' folder is not found.
+  class CampaignDialog* show_campaign(const QString& file, const QString& folder, QString* error);
   // Closing with unsaved recorded frames asks to save them first (on by default; off for
   // --screenshot, which quits by itself).
   void set_prompt_on_close(bool on) { prompt_on_close_ = on; }

@@ -20,6 +20,9 @@
 #include "pillar/trajectory.h"
 #include "pillar/world.h"
 #include "plot_panel.h"
+#include "campaign_dialog.h"
+#include "campaign_folder.h"
+#include <QTableWidget>
 
 namespace {
 pillar::Params small_run() {
@@ -240,6 +243,52 @@ class TstMainWindow : public QObject {
     QVERIFY(!w.statusBar()->findChild<QProgressBar*>()->isVisible());
     QVERIFY(!w.worker().playing());
     QFile::remove(file);
+  }
+
+  // File > Open campaign: the runs in a table with their state on disk; "Open run" plays one
+  // back. A bad campaign file and a campaign without runs on disk are refused with the reason.
+  void aCampaignShowsItsRunsAndOpensOne() {
+    QTemporaryDir dir;
+    const QString file = dir.path() + "/class.campaign";
+    {
+      QFile f(file);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write("name = class\nstrain = 0.2\nn = 200\nspeedup = 100\nvary seed = 1, 2\n");
+    }
+    ui::MainWindow w(small_run());
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QString error;
+    QVERIFY(!w.show_campaign(file, {}, &error));
+    QVERIFY2(error.contains("no folder of runs of campaign 'class'"), qPrintable(error));
+    const cli::Campaign campaign = cli::read_campaign(file.toStdString());
+    cli::CampaignFolder(dir.path().toStdString() + "/class", campaign).open_or_check();
+    write_small_trajectory(dir.path() + "/class/seed1.h5", 4);
+    ui::CampaignDialog* dialog = w.show_campaign(file, {}, &error);
+    QVERIFY2(dialog, qPrintable(error));
+    QTableWidget& table = dialog->table();
+    QCOMPARE(table.rowCount(), 2);
+    QCOMPARE(table.item(0, 0)->text(), QString("seed1"));
+    QCOMPARE(table.item(0, 6)->text(), QString("partial"));
+    QCOMPARE(table.item(1, 6)->text(), QString("not started"));
+    QPushButton* open = nullptr;
+    for (QPushButton* b : dialog->findChildren<QPushButton*>())
+      if (b->text() == "Open run") open = b;
+    QVERIFY(open);
+    table.selectRow(1);
+    QVERIFY(!open->isEnabled());  // nothing on disk to open
+    table.selectRow(0);
+    QVERIFY(open->isEnabled());
+    open->click();
+    QVERIFY(QTest::qWaitFor([&] { return w.timeline_frames() == 4; }, 30000));
+    QCOMPARE(w.windowTitle(), QString("PillarLab — seed1.h5 (N = 200, playback)"));
+    {
+      QFile f(file);
+      QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
+      f.write("strain = 0.2\nvary seed =\n");
+    }
+    QVERIFY(!w.show_campaign(file, {}, &error));
+    QVERIFY2(error.contains("class.campaign:2: 'vary seed' has no values"), qPrintable(error));
   }
 
   // `pillarlab run.h5`: the file opens for playback and no packing is made (N = 64000 here

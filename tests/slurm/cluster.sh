@@ -43,6 +43,11 @@ for tool in slurmctld slurmd sbatch sinfo munged mungekey; do
     exit 77
   }
 done
+# slurmd (22.05) initialises its cgroup plugin even with proctrack/linuxproc and task/none.
+if ! grep -qsE ' /sys/fs/cgroup cgroup2? ' /proc/mounts && ! grep -qsE ' /sys/fs/cgroup/[a-z,_]+ cgroup ' /proc/mounts; then
+  echo "slurm tests not run: slurmd needs a cgroup filesystem at /sys/fs/cgroup, and none is mounted here (a chroot or a container)"
+  exit 77
+fi
 stop  # a cluster left by an earlier start in this folder
 
 # munge: a key, /run/munge owned by munge, munged run as munge.
@@ -61,7 +66,7 @@ cpus=$(nproc)
 mkdir -p "$dir/state" "$dir/spool" "$dir/log"
 cat > "$dir/slurm.conf" << EOF
 ClusterName=pillarlab-test
-SlurmctldHost=$host
+SlurmctldHost=$host(127.0.0.1)
 SlurmUser=root
 SlurmdUser=root
 SlurmctldPort=6917
@@ -87,7 +92,7 @@ KillWait=30
 JobAcctGatherType=jobacct_gather/none
 AccountingStorageType=accounting_storage/none
 JobCompType=jobcomp/none
-NodeName=$host CPUs=$cpus State=UNKNOWN
+NodeName=$host NodeAddr=127.0.0.1 NodeHostname=$host CPUs=$cpus State=UNKNOWN
 PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 EOF
 export SLURM_CONF="$dir/slurm.conf"

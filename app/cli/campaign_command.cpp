@@ -57,8 +57,8 @@ the accuracy (exact, or the fastest setting within the noise floor) and per-run 
 
 options:
   --dir <folder>        the campaign's folder (default: the campaign's name, in this directory)
-  --jobs <j>            run: runs at a time (default: the cores, at most the runs); each run
-                        gets cores / j threads (at least one)
+  --jobs <j>            run and plan: runs at a time, each on cores / j threads (default: the
+                        count the cost model finishes soonest)
   --slurm               submit: to Slurm, with sbatch
   --partition <p>       submit: the Slurm partition (default: the cluster's)
   --time <limit>        submit: each task's time limit (Slurm's forms: M, H:M:S, D-H, ...); the
@@ -80,6 +80,23 @@ std::string megabytes_text(double mb) {
   return buf;
 }
 
+// The runs at a time (each on cores / jobs threads) that the cost model finishes soonest: many
+// small runs side by side, a few large ones with all the threads.
+int fastest_jobs(const Campaign& c) {
+  int best = 1;
+  double best_wall = INFINITY;
+  for (int jobs = 1; jobs <= std::min(cores(), int(c.runs.size())); ++jobs) {
+    std::vector<RunCost> costs;
+    for (const CampaignRun& r : c.runs) costs.push_back(estimate_cost(r, std::max(1, cores() / jobs)));
+    const double wall = campaign_wall_s(costs, jobs);
+    if (wall < best_wall * 0.999) {
+      best = jobs;
+      best_wall = wall;
+    }
+  }
+  return best;
+}
+
 struct Options {
   Campaign campaign;
   std::string dir;
@@ -98,8 +115,7 @@ Options read_options(const Args& args, const std::string& verb) {
   Options o;
   o.campaign = read_campaign(args.positional()[1]);
   o.dir = args.get("dir").value_or(default_campaign_dir(o.campaign));
-  const int runs = int(o.campaign.runs.size());
-  o.jobs = args.whole_number("jobs", std::min(cores(), runs), 1, 256);
+  o.jobs = args.whole_number("jobs", fastest_jobs(o.campaign), 1, 256);
   o.threads = std::max(1, cores() / o.jobs);
   return o;
 }

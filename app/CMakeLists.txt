@@ -64,6 +64,7 @@ add_executable(pillarlab-cli
   cli/render_command.cpp
   cli/run_movie.cpp
   cli/stop_signals.cpp
+  cli/output_paths.cpp
   cli/campaign_process.cpp
   cli/campaign_slurm.cpp
   cli/campaign_report.cpp

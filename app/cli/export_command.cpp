@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "pillar/export.h"
 #include "pillar/measure.h"
+#include "output_paths.h"
 #include "progress_bar.h"
 
 namespace cli {
@@ -35,10 +36,11 @@ int export_command(const std::vector<std::string>& words) {
   const std::string format = args.get("format").value_or("");
   if (format != "lammps-dump" && format != "h5md3d")
     throw UsageError("--format must be lammps-dump or h5md3d");
-  pillar::TrajectoryReader in(path);
   std::filesystem::path out(path);
   out.replace_extension(format == "h5md3d" ? ".3d.h5" : ".dump");
   const std::string out_path = args.get("out").value_or(out.string());
+  refuse_clashing_paths({{"trajectory", path}}, {{"--out", out_path}});
+  pillar::TrajectoryReader in(path);
   ProgressBar bar("exporting", !args.flag("quiet"));
   auto progress = [&](double f) { bar.update(f, 1.0); };
   if (format == "lammps-dump") {

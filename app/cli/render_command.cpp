@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "cli_args.h"
+#include "output_paths.h"
 #include "commands.h"
 #include "headless_renderer.h"
 #include "mp4_writer.h"
@@ -54,6 +55,8 @@ int render_command(const std::vector<std::string>& words) {
                      render::field_names().join(", ").toStdString());
   const int width = args.whole_number("width", 1920, 64, 8192), height = args.whole_number("height", 1080, 64, 8192);
   const int fps = args.whole_number("fps", 25, 1, 120);
+  refuse_clashing_paths({{"trajectory", args.positional()[0]}},
+                        {{"--movie", args.get("movie").value_or("")}, {"--frames", args.get("frames").value_or("")}});
   ensure_gui_application();
   TrajectoryIndex index(args.positional()[0]);
   const double tau = args.has("interval") ? parse_fraction(*args.get("interval")) : 2.0 / 15;

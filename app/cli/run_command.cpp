@@ -9,6 +9,7 @@
 
 #include "cli_args.h"
 #include "commands.h"
+#include "output_paths.h"
 #include "progress_bar.h"
 #include "pillar/errors.h"
 #include "pillar/packing.h"
@@ -212,6 +213,8 @@ int run_command(const std::vector<std::string>& words) {
   if (!(strain > 0 && strain < 0.9)) throw UsageError("--strain must lie in (0, 0.9)");
   if (!(every > 0 && every <= strain)) throw UsageError("--every must lie in (0, --strain]");
   if (!args.has("packing")) pillar::validate(params);  // bad parameters first, and before minutes of packing work
+  refuse_clashing_paths({{"packing", args.get("packing").value_or("")}, {"preset", args.get("preset").value_or("")}},
+                        {{"--out", out_path}, {"--csv", csv_path}, {"--movie", args.get("movie").value_or("")}});
   keep_existing(out_path, args, ", choose another --out, or continue it: pillarlab-cli resume " + out_path + " --strain <e>");
   keep_existing(csv_path, args, " or choose another --csv");
 
@@ -280,6 +283,7 @@ int resume_command(const std::vector<std::string>& words) {
     for (const auto& o : reader.samples())
       if (o.step <= state.step) previous.push_back(o);
   }
+  refuse_clashing_paths({{"trajectory", path}}, {{"--csv", csv_path}});
   pillar::World world(state);
   world.set_threads(thread_count(args, 0));
   world.set_sleeping(sleeping);

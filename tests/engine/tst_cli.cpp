@@ -208,6 +208,39 @@ class TstCli : public QObject {
     QVERIFY(contents(path("keep.csv")).startsWith("step,time_s,strain,"));
   }
 
+  // An output on an input, or on another output, is refused before anything is written, also
+  // through a symbolic link, and the input keeps every byte.
+  void anOutputNeverLandsOnAnInput() {
+    const QString traj = path("a.h5"), link = path("a_link.h5");
+    QFile::link(traj, link);
+    auto bytes = [](const QString& f) {
+      QFile file(f);
+      return file.open(QIODevice::ReadOnly) ? file.readAll() : QByteArray();
+    };
+    const QByteArray before = bytes(traj), packing = bytes(path("pack.h5"));
+    QVERIFY(!before.isEmpty());
+    const QList<QPair<QStringList, QString>> cases{
+        {{"export", traj, "--format", "lammps-dump", "--out", traj}, "--out '" + traj + "' is the trajectory"},
+        {{"export", traj, "--format", "h5md3d", "--out", link}, "is the trajectory '" + traj + "' itself"},
+        {{"render", traj, "--movie", traj, "--quiet"}, "--movie '" + traj + "' is the trajectory"},
+        {{"render", link, "--frames", traj, "--quiet"}, "--frames '" + traj + "' is the trajectory"},
+        {{"resume", traj, "--strain", "0.01", "--csv", link, "--quiet"}, "--csv '" + link + "' is the trajectory"},
+        {QStringList(small_run) << "--strain" << "0.002" << "--out" << path("g.h5") << "--csv" << path("g.h5"),
+         "--csv '" + path("g.h5") + "' and --out '" + path("g.h5") + "' are the same file"},
+        {QStringList(small_run) << "--strain" << "0.002" << "--packing" << path("pack.h5") << "--out" << path("pack.h5")
+                                << "--overwrite",
+         "--out '" + path("pack.h5") + "' is the packing"},
+    };
+    for (const auto& [args, expected] : cases) {
+      const CliResult r = run_cli(args);
+      QVERIFY2(r.exit_code == 2, qPrintable(args.join(' ') + ": " + r.err));
+      QVERIFY2(r.err.contains(expected), qPrintable(r.err));
+    }
+    QCOMPARE(bytes(traj), before);
+    QCOMPARE(bytes(path("pack.h5")), packing);
+    QVERIFY(!QFileInfo::exists(path("g.h5")));
+  }
+
   void foreignPackingIsRefused() {
     std::ofstream(path("junk.h5").toStdString()) << "junk";
     CliResult r = run_cli({"run", "--packing", path("junk.h5"), "--out", path("x.h5")});

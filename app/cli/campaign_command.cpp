@@ -199,6 +199,7 @@ int run(const Options& o) {
   for (size_t k : queue) total_work += cost[k].wall_s;
   size_t next = 0;
   while ((next < queue.size() || !running.empty()) && !stop_requested()) {
+    const size_t started_before = next;
     while (next < queue.size() && int(running.size()) < o.jobs) {
       const size_t k = queue[next++];
       const RunState now = folder.inspect(c.runs[k]);  // a run killed earlier may have left a shell
@@ -208,6 +209,7 @@ int run(const Options& o) {
       started[k] = std::chrono::steady_clock::now();
       state[k].status = RunStatus::Running;
     }
+    if (next != started_before) folder.write_manifest(state, wall);
     int code = 0;
     const pid_t pid = waitpid(-1, &code, WNOHANG);
     if (pid > 0 && running.count(pid)) {

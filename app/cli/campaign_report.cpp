@@ -247,16 +247,19 @@ int campaign_report(const Campaign& c, const CampaignFolder& folder, const std::
     save(w, "width_vs_strain");
   }
   {  // stress-strain as mean and spread over seeds: runs alike but for the seed form a group
-    std::map<std::string, std::vector<const RunSummary*>> groups;
+    std::vector<std::pair<std::string, std::vector<const RunSummary*>>> groups;  // in the campaign's order
     for (const RunSummary& s : runs) {
       std::string key;
       for (const auto& [k, v] : s.run->settings)
         if (k != "seed") key += k + "=" + v + " ";
-      groups[key].push_back(&s);
+      auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == key; });
+      if (it == groups.end()) it = groups.insert(groups.end(), {key, {}});
+      it->second.push_back(&s);
     }
     report::PlotSpec ss{"Stress-strain over seeds (mean, and mean +- one standard deviation)", "strain",
                         "stress [m g mu / D]"};
-    ss.legend_corner = Qt::AlignBottom | Qt::AlignRight;
+    ss.legend_below = true;  // the curves fill the corners
+    ss.legend_columns = 3;
     std::ofstream csv(out + "/stress_strain_over_seeds.csv");
     csv << "group,seeds,strain,mean_stress_mgmu_per_D,std_stress_mgmu_per_D\n";
     int g = 0;

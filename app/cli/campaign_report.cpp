@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <numeric>
 #include <set>
 #include <sstream>
@@ -119,12 +118,6 @@ void write_cache(const std::string& file, const std::string& key, const RunSumma
   out.close();
   std::error_code ec;
   fs::rename(file + ".partial", file, ec);
-}
-
-std::string setting(const CampaignRun& r, const std::string& key) {
-  for (const auto& [k, v] : r.settings)
-    if (k == key) return v;
-  return "";
 }
 
 double param(const CampaignRun& r, const char* key) {
